@@ -1,0 +1,566 @@
+//! All complex roots of a univariate polynomial, with multiplicities and realness.
+
+use crate::error::BezoutianError;
+use crate::uni::UniPoly;
+use faer::Mat;
+use num_complex::Complex64;
+
+/// How the root approximations are obtained before clustering.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RootMethod {
+    /// Aberth–Ehrlich simultaneous iteration started from the Newton-polygon radii
+    /// (Bini's initialisation). Fast for small degrees (a few µs at degree 8).
+    Aberth,
+    /// Eigenvalues of the balanced companion matrix (faer's Hessenberg QR), then
+    /// `polish_iterations` Aberth–Ehrlich steps on the original polynomial.
+    Companion,
+}
+
+/// Tolerances of [`univariate_roots`]. All are relative, so the results do not depend on
+/// the scaling of the polynomial.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RootOptions {
+    /// Low-order coefficients `c_0..c_{k-1}` with `|c_i| <= zero_coeff_tol * max_j |c_j|`
+    /// are taken as exact zeros, giving a root at 0 of multiplicity `k` exactly.
+    /// Default `1e-12`: coefficients computed by determinant expansion carry rounding errors
+    /// of a few ulps of the largest products (~1e-15 relative), a genuine coefficient this
+    /// small relative to the largest one is rarely meaningful in double precision. Set to
+    /// `0.0` to deflate only exact zeros.
+    pub zero_coeff_tol: f64,
+    /// Two root approximations are *candidates* for one cluster when their distance is at
+    /// most `cluster_tol * max(|z_a|, |z_b|, mean |z|)`. Default `1e-3`: a root of
+    /// multiplicity `m` perturbed by rounding spreads like `eps^(1/m)` (1.2e-4 for `m = 4`).
+    pub cluster_tol: f64,
+    /// A candidate merge is accepted only if the relative backward error
+    /// `|p(c)| / sum |c_i| |c|^i` at the merged mean `c` is at most this. Default `1e-11`
+    /// (Horner's own rounding is `2 d eps`, i.e. ~4e-15 at degree 8): at the mean of a true
+    /// `m`-fold cluster `p` is at rounding level, at the midpoint of two distinct roots it
+    /// is not.
+    pub cluster_residual_tol: f64,
+    /// A root `z` is real when `|Im z| <= real_tol * max(1, |z|) + cluster radius`.
+    /// Default `1e-8` (simple roots come out with `|Im| ~ 1e-16 |z|`; the margin covers
+    /// ill-conditioned ones).
+    pub real_tol: f64,
+    /// Maximum Aberth–Ehrlich sweeps from the initial guesses. Default 200.
+    pub max_iterations: usize,
+    /// Aberth–Ehrlich sweeps applied after the companion eigenvalues. Default 3.
+    pub polish_iterations: usize,
+    /// Root approximation method. Default [`RootMethod::Aberth`].
+    pub method: RootMethod,
+}
+
+impl Default for RootOptions {
+    fn default() -> Self {
+        RootOptions {
+            zero_coeff_tol: 1e-12,
+            cluster_tol: 1e-3,
+            cluster_residual_tol: 1e-11,
+            real_tol: 1e-8,
+            max_iterations: 200,
+            polish_iterations: 3,
+            method: RootMethod::Aberth,
+        }
+    }
+}
+
+/// One distinct root (a cluster of numerically coincident roots).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Root {
+    /// The root (the cluster mean, Newton-polished on `p^(m-1)` for multiple roots).
+    /// The imaginary part is set to exactly 0 when the root is classified real.
+    pub value: Complex64,
+    /// Number of roots in the cluster; multiplicities sum to the degree.
+    pub multiplicity: usize,
+    /// Relative backward error `|p(z)| / sum_i |c_i| |z|^i` at `value`.
+    pub residual: f64,
+    /// The tolerance on `|Im z|` used for the realness decision of this root.
+    pub real_tolerance: f64,
+    /// `|Im z| <= real_tolerance`.
+    pub is_real: bool,
+}
+
+/// Every complex root of `p` with multiplicities and realness.
+///
+/// Low-order coefficients negligible relative to the largest (see
+/// [`RootOptions::zero_coeff_tol`]) are deflated as a root at 0; the rest is solved by
+/// Aberth–Ehrlich iteration or by the eigenvalues of the balanced companion matrix
+/// (see [`RootMethod`]), then approximations are clustered
+/// ([`RootOptions::cluster_tol`], [`RootOptions::cluster_residual_tol`]).
+/// Roots are sorted by real part, then imaginary part.
+///
+/// ```
+/// use bezoutian::{univariate_roots, RootOptions, UniPoly};
+/// // x^2 (x - 1)^2 (x^2 + 4)
+/// let p = UniPoly::new(vec![0.0, 0.0, 4.0, -8.0, 5.0, -2.0, 1.0]);
+/// let roots = univariate_roots(&p, &RootOptions::default()).unwrap();
+/// let m: Vec<_> = roots.iter().map(|r| (r.multiplicity, r.is_real)).collect();
+/// assert_eq!(m.len(), 4);
+/// assert_eq!(roots.iter().map(|r| r.multiplicity).sum::<usize>(), 6);
+/// assert!(roots.iter().any(|r| r.multiplicity == 2 && (r.value.re - 1.0).abs() < 1e-12));
+/// assert!(roots.iter().any(|r| !r.is_real && (r.value.im.abs() - 2.0).abs() < 1e-12));
+/// ```
+///
+/// # Errors
+/// [`BezoutianError::ZeroPolynomial`] for the zero polynomial,
+/// [`BezoutianError::NonFinite`] for NaN or infinite coefficients,
+/// [`BezoutianError::Linalg`] if faer's eigenvalue iteration fails (companion method).
+pub fn univariate_roots(p: &UniPoly<f64>, opts: &RootOptions) -> Result<Vec<Root>, BezoutianError> {
+    let c: Vec<Complex64> = p.coeffs().iter().map(|&x| Complex64::new(x, 0.0)).collect();
+    complex_roots(&c, opts)
+}
+
+/// [`univariate_roots`] for complex coefficients (ascending).
+///
+/// ```
+/// use bezoutian::{complex_roots, RootOptions};
+/// use num_complex::Complex64 as C;
+/// // (x - i)(x - 2) = x^2 - (2 + i) x + 2i
+/// let r = complex_roots(&[C::new(0.0, 2.0), C::new(-2.0, -1.0), C::new(1.0, 0.0)],
+///                       &RootOptions::default()).unwrap();
+/// assert_eq!(r.len(), 2);
+/// assert!((r[0].value - C::new(0.0, 1.0)).norm() < 1e-13);
+/// assert!(r[1].is_real);
+/// ```
+///
+/// # Errors
+/// As [`univariate_roots`].
+pub fn complex_roots(coeffs: &[Complex64], opts: &RootOptions) -> Result<Vec<Root>, BezoutianError> {
+    if coeffs.iter().any(|c| !c.re.is_finite() || !c.im.is_finite()) {
+        return Err(BezoutianError::NonFinite { what: "polynomial coefficients" });
+    }
+    let mut c: Vec<Complex64> = coeffs.to_vec();
+    while c.last().is_some_and(|z| *z == Complex64::new(0.0, 0.0)) {
+        c.pop();
+    }
+    if c.is_empty() {
+        return Err(BezoutianError::ZeroPolynomial { what: "polynomial passed to the root finder" });
+    }
+    let scale = c.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let mut k = 0;
+    while k < c.len() - 1 && c[k].norm() <= opts.zero_coeff_tol * scale {
+        k += 1;
+    }
+    let q = &c[k..];
+    let m = q.len() - 1;
+    let mut out = Vec::new();
+    if k > 0 {
+        out.push(Root {
+            value: Complex64::new(0.0, 0.0),
+            multiplicity: k,
+            residual: 0.0,
+            real_tolerance: 0.0,
+            is_real: true,
+        });
+    }
+    if m > 0 {
+        let approx = match opts.method {
+            RootMethod::Aberth => {
+                let mut z = initial_guesses(q);
+                aberth(q, &mut z, opts.max_iterations);
+                z
+            }
+            RootMethod::Companion => {
+                let mut z = companion_eigenvalues(q)?;
+                aberth(q, &mut z, opts.polish_iterations);
+                z
+            }
+        };
+        out.extend(cluster(q, &approx, opts));
+    }
+    out.sort_by(|a, b| {
+        a.value
+            .re
+            .total_cmp(&b.value.re)
+            .then(a.value.im.total_cmp(&b.value.im))
+    });
+    Ok(out)
+}
+
+/// Eigenvalues of the balanced companion matrix of `q` (ascending complex coefficients,
+/// non-zero leading one), computed by faer. Unpolished; exposed for testing and for
+/// callers who want the pure companion-matrix route.
+///
+/// ```
+/// use bezoutian::companion_eigenvalues;
+/// use num_complex::Complex64 as C;
+/// let z = companion_eigenvalues(&[C::new(-2.0, 0.0), C::new(0.0, 0.0), C::new(1.0, 0.0)]).unwrap();
+/// assert!(z.iter().all(|z| (z.norm() - 2f64.sqrt()).abs() < 1e-14));
+/// ```
+///
+/// # Errors
+/// [`BezoutianError::ZeroPolynomial`] if the leading coefficient is zero or the slice is
+/// empty, [`BezoutianError::Linalg`] if faer fails.
+pub fn companion_eigenvalues(q: &[Complex64]) -> Result<Vec<Complex64>, BezoutianError> {
+    let Some(lead) = q.last().copied().filter(|l| l.norm() > 0.0) else {
+        return Err(BezoutianError::ZeroPolynomial { what: "companion matrix leading coefficient" });
+    };
+    let m = q.len() - 1;
+    if m == 0 {
+        return Ok(Vec::new());
+    }
+    let real = q.iter().all(|z| z.im == 0.0);
+    // Companion matrix: subdiagonal ones, last column -q_i/q_m.
+    let mut a = vec![Complex64::new(0.0, 0.0); m * m];
+    for i in 1..m {
+        a[i * m + (i - 1)] = Complex64::new(1.0, 0.0);
+    }
+    for i in 0..m {
+        a[i * m + (m - 1)] = -q[i] / lead;
+    }
+    balance(&mut a, m);
+    let ev = if real {
+        let mat = Mat::<f64>::from_fn(m, m, |i, j| a[i * m + j].re);
+        mat.eigenvalues().map_err(|e| BezoutianError::Linalg {
+            what: "companion eigenvalues",
+            detail: format!("{e:?}"),
+        })?
+    } else {
+        let mat = Mat::<Complex64>::from_fn(m, m, |i, j| a[i * m + j]);
+        mat.eigenvalues().map_err(|e| BezoutianError::Linalg {
+            what: "companion eigenvalues",
+            detail: format!("{e:?}"),
+        })?
+    };
+    Ok(ev.into_iter().map(|z| Complex64::new(z.re, z.im)).collect())
+}
+
+/// Parlett–Reinsch balancing with powers of two (row-major square matrix).
+fn balance(a: &mut [Complex64], n: usize) {
+    let radix = 2.0f64;
+    for _ in 0..100 {
+        let mut done = true;
+        for i in 0..n {
+            let mut c = 0.0;
+            let mut r = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += a[j * n + i].norm();
+                    r += a[i * n + j].norm();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            let mut cc = c;
+            let g = r / radix;
+            while cc < g {
+                f *= radix;
+                cc *= radix * radix;
+            }
+            let g = r * radix;
+            while cc >= g {
+                f /= radix;
+                cc /= radix * radix;
+            }
+            if (cc + r / f) < 0.95 * s * f && f != 1.0 {
+                // c*f + r/f < 0.95 (c + r): scale row i by 1/f, column i by f.
+                done = false;
+                for j in 0..n {
+                    a[i * n + j] /= f;
+                    a[j * n + i] *= f;
+                }
+            }
+        }
+        if done {
+            break;
+        }
+    }
+}
+
+/// `p(z)/p'(z)` and the relative backward error at `z`, evaluating the reversed
+/// polynomial when `|z| > 1` (no overflow, better accuracy).
+fn newton_ratio(q: &[Complex64], z: Complex64) -> (Complex64, f64) {
+    let m = q.len() - 1;
+    if z.norm() <= 1.0 {
+        let mut p = q[m];
+        let mut d = Complex64::new(0.0, 0.0);
+        let mut bound = q[m].norm();
+        let az = z.norm();
+        for i in (0..m).rev() {
+            d = d * z + p;
+            p = p * z + q[i];
+            bound = bound * az + q[i].norm();
+        }
+        let be = if bound > 0.0 { p.norm() / bound } else { 0.0 };
+        if d.norm() == 0.0 {
+            return (Complex64::new(0.0, 0.0), be);
+        }
+        (p / d, be)
+    } else {
+        let w = z.inv();
+        let aw = w.norm();
+        // R(w) = sum_j q_{m-j} w^j
+        let mut r = q[0];
+        let mut dr = Complex64::new(0.0, 0.0);
+        let mut bound = q[0].norm();
+        for j in (0..m).rev() {
+            dr = dr * w + r;
+            r = r * w + q[m - j];
+            bound = bound * aw + q[m - j].norm();
+        }
+        let be = if bound > 0.0 { r.norm() / bound } else { 0.0 };
+        let denom = Complex64::new(m as f64, 0.0) - w * dr / r;
+        if r.norm() == 0.0 {
+            return (Complex64::new(0.0, 0.0), 0.0);
+        }
+        if denom.norm() == 0.0 {
+            return (Complex64::new(0.0, 0.0), be);
+        }
+        (z / denom, be)
+    }
+}
+
+/// Relative backward error of `q` at `z`.
+fn backward_error(q: &[Complex64], z: Complex64) -> f64 {
+    newton_ratio(q, z).1
+}
+
+/// Bini's initial guesses: circles with the radii of the upper convex hull of
+/// `(i, log|q_i|)` (the Newton polygon), angles spread and offset.
+fn initial_guesses(q: &[Complex64]) -> Vec<Complex64> {
+    let m = q.len() - 1;
+    let pts: Vec<(f64, f64)> = q
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.norm() > 0.0)
+        .map(|(i, c)| (i as f64, c.norm().ln()))
+        .collect();
+    // upper hull (monotone chain)
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for &p in &pts {
+        while hull.len() >= 2 {
+            let a = hull[hull.len() - 2];
+            let b = hull[hull.len() - 1];
+            let cross = (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+            if cross >= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(p);
+    }
+    let mut z = Vec::with_capacity(m);
+    let sigma = 0.7;
+    for w in hull.windows(2) {
+        let (i0, l0) = w[0];
+        let (i1, l1) = w[1];
+        let cnt = (i1 - i0) as usize;
+        let r = ((l0 - l1) / (i1 - i0)).exp();
+        for j in 0..cnt {
+            let ang = 2.0 * std::f64::consts::PI * (j as f64) / (cnt as f64)
+                + 2.0 * std::f64::consts::PI * (i0 / m as f64)
+                + sigma;
+            z.push(Complex64::from_polar(r, ang));
+        }
+    }
+    z
+}
+
+/// Gauss–Seidel Aberth–Ehrlich sweeps; a root freezes once its backward error is at
+/// rounding level (`4 m eps`) or its correction is below `eps |z|`.
+fn aberth(q: &[Complex64], z: &mut [Complex64], max_iter: usize) {
+    let m = z.len();
+    let mut frozen = vec![false; m];
+    let tol = 4.0 * (m as f64 + 1.0) * f64::EPSILON;
+    for _ in 0..max_iter {
+        let mut all = true;
+        for i in 0..m {
+            if frozen[i] {
+                continue;
+            }
+            let (ratio, be) = newton_ratio(q, z[i]);
+            if be <= tol || ratio.norm() == 0.0 {
+                frozen[i] = true;
+                continue;
+            }
+            let mut s = Complex64::new(0.0, 0.0);
+            for j in 0..m {
+                if j != i {
+                    let d = z[i] - z[j];
+                    if d.norm() > 0.0 {
+                        s += d.inv();
+                    }
+                }
+            }
+            let denom = Complex64::new(1.0, 0.0) - ratio * s;
+            let step = if denom.norm() > 0.0 { ratio / denom } else { ratio };
+            if !(step.re.is_finite() && step.im.is_finite()) {
+                frozen[i] = true;
+                continue;
+            }
+            z[i] -= step;
+            if step.norm() <= f64::EPSILON * z[i].norm() {
+                frozen[i] = true;
+            } else {
+                all = false;
+            }
+        }
+        if all {
+            break;
+        }
+    }
+}
+
+/// Derivative of order `k` of ascending coefficients.
+fn derive(q: &[Complex64], k: usize) -> Vec<Complex64> {
+    let mut v = q.to_vec();
+    for _ in 0..k {
+        if v.len() <= 1 {
+            return vec![Complex64::new(0.0, 0.0)];
+        }
+        v = v.iter().enumerate().skip(1).map(|(i, c)| c * i as f64).collect();
+    }
+    v
+}
+
+fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
+    let mean_mod = z.iter().map(|w| w.norm()).sum::<f64>() / z.len().max(1) as f64;
+    // clusters: (members)
+    let mut groups: Vec<Vec<Complex64>> = z.iter().map(|w| vec![*w]).collect();
+    let mean = |g: &[Complex64]| g.iter().sum::<Complex64>() / g.len() as f64;
+    let mut rejected: Vec<(Complex64, Complex64)> = Vec::new();
+    loop {
+        let means: Vec<Complex64> = groups.iter().map(|g| mean(g)).collect();
+        let mut best: Option<(f64, usize, usize)> = None;
+        for a in 0..groups.len() {
+            for b in a + 1..groups.len() {
+                let d = (means[a] - means[b]).norm();
+                let s = means[a].norm().max(means[b].norm()).max(mean_mod);
+                if d > opts.cluster_tol * s {
+                    continue;
+                }
+                if rejected.iter().any(|&(x, y)| (x == means[a] && y == means[b]) || (x == means[b] && y == means[a])) {
+                    continue;
+                }
+                let r = d / s.max(f64::MIN_POSITIVE);
+                if best.is_none_or(|(br, _, _)| r < br) {
+                    best = Some((r, a, b));
+                }
+            }
+        }
+        let Some((_, a, b)) = best else { break };
+        let mut merged = groups[a].clone();
+        merged.extend_from_slice(&groups[b]);
+        let c = mean(&merged);
+        if backward_error(q, c) <= opts.cluster_residual_tol {
+            groups[a] = merged;
+            groups.swap_remove(b);
+            rejected.clear();
+        } else {
+            rejected.push((means[a], means[b]));
+        }
+    }
+    groups
+        .into_iter()
+        .map(|g| {
+            let mu = g.len();
+            let mut c = mean(&g);
+            let radius = g.iter().map(|w| (w - c).norm()).fold(0.0, f64::max);
+            if mu > 1 {
+                // Newton on p^(mu-1), which has a simple root at a mu-fold root of p.
+                let d = derive(q, mu - 1);
+                for _ in 0..3 {
+                    let (ratio, be) = newton_ratio(&d, c);
+                    let cand = c - ratio;
+                    if !(cand.re.is_finite() && cand.im.is_finite()) {
+                        break;
+                    }
+                    if backward_error(&d, cand) < be && (cand - c).norm() <= radius.max(f64::EPSILON * c.norm()) {
+                        c = cand;
+                    } else {
+                        break;
+                    }
+                }
+            }
+            let real_tolerance = opts.real_tol * c.norm().max(1.0) + radius;
+            let is_real = c.im.abs() <= real_tolerance;
+            if is_real {
+                c.im = 0.0;
+            }
+            Root {
+                value: c,
+                multiplicity: mu,
+                residual: backward_error(q, c),
+                real_tolerance,
+                is_real,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn from_roots(r: &[Complex64]) -> Vec<Complex64> {
+        let mut c = vec![Complex64::new(1.0, 0.0)];
+        for &z in r {
+            let mut n = vec![Complex64::new(0.0, 0.0); c.len() + 1];
+            for (i, &a) in c.iter().enumerate() {
+                n[i + 1] += a;
+                n[i] -= a * z;
+            }
+            c = n;
+        }
+        c
+    }
+
+    #[test]
+    fn both_methods_find_simple_roots() {
+        let planted: Vec<Complex64> = (0..9)
+            .map(|k| Complex64::new(0.3 * k as f64 - 1.1, if k % 3 == 0 { 0.0 } else { 0.2 * k as f64 }))
+            .collect();
+        let q = from_roots(&planted);
+        for method in [RootMethod::Aberth, RootMethod::Companion] {
+            let opts = RootOptions { method, ..Default::default() };
+            let r = complex_roots(&q, &opts).unwrap();
+            assert_eq!(r.len(), 9, "{method:?}");
+            for p in &planted {
+                let best = r.iter().map(|x| (x.value - p).norm()).fold(f64::INFINITY, f64::min);
+                assert!(best < 1e-10, "{method:?} {p} {best}");
+            }
+        }
+    }
+
+    #[test]
+    fn four_fold_nonzero_root_clusters() {
+        let planted = [Complex64::new(2.0, 0.0); 4];
+        let mut all = planted.to_vec();
+        all.push(Complex64::new(-1.0, 0.0));
+        let q = from_roots(&all);
+        for method in [RootMethod::Aberth, RootMethod::Companion] {
+            let r = complex_roots(&q, &RootOptions { method, ..Default::default() }).unwrap();
+            assert_eq!(r.len(), 2, "{method:?} {r:?}");
+            let four = r.iter().find(|x| x.multiplicity == 4).unwrap();
+            assert!((four.value - Complex64::new(2.0, 0.0)).norm() < 1e-9, "{four:?}");
+            assert!(four.is_real);
+        }
+    }
+
+    #[test]
+    fn close_distinct_roots_are_not_merged() {
+        let q = from_roots(&[Complex64::new(1.0, 0.0), Complex64::new(1.0 + 1e-5, 0.0), Complex64::new(3.0, 0.0)]);
+        let r = complex_roots(&q, &RootOptions::default()).unwrap();
+        assert_eq!(r.len(), 3, "{r:?}");
+    }
+
+    #[test]
+    fn zero_polynomial_and_constants() {
+        assert!(complex_roots(&[], &RootOptions::default()).is_err());
+        assert!(complex_roots(&[Complex64::new(f64::NAN, 0.0)], &RootOptions::default()).is_err());
+        assert!(complex_roots(&[Complex64::new(2.0, 0.0)], &RootOptions::default()).unwrap().is_empty());
+    }
+
+    #[test]
+    fn wide_dynamic_range() {
+        let q = from_roots(&[Complex64::new(1e-6, 0.0), Complex64::new(1.0, 0.0), Complex64::new(1e6, 0.0)]);
+        let r = complex_roots(&q, &RootOptions { zero_coeff_tol: 0.0, ..Default::default() }).unwrap();
+        assert_eq!(r.len(), 3);
+        for (x, want) in r.iter().zip([1e-6, 1.0, 1e6]) {
+            assert!((x.value.re - want).abs() <= 1e-9 * want, "{x:?}");
+        }
+    }
+}

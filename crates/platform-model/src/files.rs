@@ -1,0 +1,656 @@
+//! The robot, measurement and protocol files (TOML) of `shared/design/formats.md`.
+//!
+//! Parsing is two-step: serde reads the TOML into loosely typed records (type errors carry the
+//! parser's line and column), then validation turns them into checked types, with errors that
+//! name the key (`pair[2].poses[0][3]`). Writers emit every number with Rust's shortest
+//! round-trip formatting, so a file read back gives bit-identical values.
+
+use std::fmt::Write as _;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+
+use crate::error::ModelError;
+use crate::geometry::Geometry;
+use crate::pair::ClampedPair;
+use crate::rotation::Pose;
+
+/// Largest leg length accepted in a measurement file, mm. A 100 m leg is a unit mistake.
+pub const MAX_LENGTH_MM: f64 = 1e5;
+
+fn syntax(e: toml::de::Error) -> ModelError {
+    ModelError::Syntax { message: e.to_string().trim_end().to_string() }
+}
+
+fn invalid(key: impl Into<String>, problem: impl Into<String>) -> ModelError {
+    ModelError::InvalidKey { key: key.into(), problem: problem.into() }
+}
+
+fn check_units(units: &Option<String>) -> Result<(), ModelError> {
+    match units.as_deref() {
+        None | Some("mm") => Ok(()),
+        Some(other) => Err(invalid(
+            "units",
+            format!("unknown units \"{other}\": only \"mm\" is supported (convert lengths to millimetres)"),
+        )),
+    }
+}
+
+fn point(key: &str, v: &[f64]) -> Result<Vector3<f64>, ModelError> {
+    if v.len() != 3 {
+        return Err(invalid(key, format!("a point has 3 coordinates, got {}", v.len())));
+    }
+    for (c, x) in v.iter().enumerate() {
+        if !x.is_finite() {
+            return Err(invalid(format!("{key}[{c}]"), format!("not a finite number ({x})")));
+        }
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+fn six_points(key: &str, v: &Option<Vec<Vec<f64>>>) -> Result<[Vector3<f64>; 6], ModelError> {
+    let v = v.as_ref().ok_or_else(|| ModelError::MissingKey { key: key.into() })?;
+    if v.len() != 6 {
+        return Err(invalid(key, format!("expected 6 points (one per leg), got {}", v.len())));
+    }
+    let mut out = [Vector3::zeros(); 6];
+    for (i, p) in v.iter().enumerate() {
+        out[i] = point(&format!("{key}[{i}]"), p)?;
+    }
+    Ok(out)
+}
+
+#[derive(Debug, Deserialize)]
+struct RawHome {
+    position: Option<Vec<f64>>,
+    rotation: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawLimits {
+    leg_length: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawRobot {
+    name: Option<String>,
+    units: Option<String>,
+    base: Option<Vec<Vec<f64>>>,
+    platform: Option<Vec<Vec<f64>>>,
+    home: Option<RawHome>,
+    limits: Option<RawLimits>,
+}
+
+/// Parses and validates a robot file.
+///
+/// ```
+/// let text = r#"
+/// name = "flat"
+/// base = [[300,0,0],[150,260,0],[-150,260,0],[-300,0,0],[-150,-260,0],[150,-260,0]]
+/// platform = [[100,50,0],[-10,110,0],[-90,60,0],[-90,-60,0],[-10,-110,0],[100,-50,0]]
+/// [home]
+/// position = [0, 0, 500]
+/// "#;
+/// let g = platform_model::parse_robot(text).unwrap();
+/// assert_eq!(g.name(), "flat");
+/// let err = platform_model::parse_robot(&text.replace("[home]\nposition = [0, 0, 500]", "")).unwrap_err();
+/// assert!(err.to_string().contains("home"));
+/// ```
+pub fn parse_robot(text: &str) -> Result<Geometry, ModelError> {
+    let raw: RawRobot = toml::from_str(text).map_err(syntax)?;
+    check_units(&raw.units)?;
+    let base = six_points("base", &raw.base)?;
+    let platform = six_points("platform", &raw.platform)?;
+    let home = raw.home.ok_or_else(|| ModelError::MissingKey { key: "home".into() })?;
+    let position = point(
+        "home.position",
+        home.position
+            .as_deref()
+            .ok_or_else(|| ModelError::MissingKey { key: "home.position".into() })?,
+    )?;
+    let rotation = match &home.rotation {
+        None => Matrix3::identity(),
+        Some(rows) => {
+            if rows.len() != 3 {
+                return Err(invalid("home.rotation", format!("expected 3 rows, got {}", rows.len())));
+            }
+            let mut m = Matrix3::zeros();
+            for (r, row) in rows.iter().enumerate() {
+                let v = point(&format!("home.rotation[{r}]"), row)?;
+                m.set_row(r, &v.transpose());
+            }
+            m
+        }
+    };
+    let name = raw.name.unwrap_or_else(|| "unnamed".to_string());
+    let mut g = Geometry::new(name, base, platform, Pose::new(rotation, position)).map_err(|e| match e {
+        ModelError::NotARotation { .. } => e.at_key("home.rotation"),
+        ModelError::ZeroLengthLeg { .. } => e.at_key("home"),
+        ModelError::CoincidentPlatform { .. } => e.at_key("platform"),
+        _ => e.at_key("base"),
+    })?;
+    if let Some(limits) = raw.limits
+        && let Some(stroke) = limits.leg_length
+    {
+        if stroke.len() != 2 {
+            return Err(invalid("limits.leg_length", "expected [min, max]"));
+        }
+        g = g.with_stroke([stroke[0], stroke[1]]).map_err(|e| e.at_key("limits.leg_length"))?;
+    }
+    Ok(g)
+}
+
+fn fmt_point(v: &Vector3<f64>) -> String {
+    format!("[{:?}, {:?}, {:?}]", v.x, v.y, v.z)
+}
+
+fn fmt_points(points: &[Vector3<f64>]) -> String {
+    let rows: Vec<String> = points.iter().map(fmt_point).collect();
+    format!("[\n    {},\n]", rows.join(",\n    "))
+}
+
+/// Writes a robot file; `comment` lines (if any) go at the top as TOML comments.
+///
+/// ```
+/// let g = platform_model::builtin("nategh-agheli-2009-measured").unwrap();
+/// let text = platform_model::write_robot(&g, &["calibrated"]);
+/// assert_eq!(platform_model::parse_robot(&text).unwrap(), g);
+/// ```
+pub fn write_robot(g: &Geometry, comment: &[&str]) -> String {
+    let mut s = String::new();
+    for line in comment {
+        let _ = writeln!(s, "# {line}");
+    }
+    let _ = writeln!(s, "name = {}", toml_string(g.name()));
+    let _ = writeln!(s, "units = \"mm\"");
+    let _ = writeln!(s, "# base[i]: attachment point A of leg i+1, in the base frame");
+    let _ = writeln!(s, "base = {}", fmt_points(g.base()));
+    let _ = writeln!(s, "# platform[i]: attachment point B of leg i+1, in the platform frame");
+    let _ = writeln!(s, "platform = {}", fmt_points(g.platform()));
+    let _ = writeln!(s, "\n[home]");
+    let _ = writeln!(s, "position = {}", fmt_point(&g.home().position));
+    let rows: Vec<String> = (0..3)
+        .map(|r| fmt_point(&g.home().rotation.row(r).transpose()))
+        .collect();
+    let _ = writeln!(s, "rotation = [{}]", rows.join(", "));
+    if let Some([min, max]) = g.stroke() {
+        let _ = writeln!(s, "\n[limits]\nleg_length = [{min:?}, {max:?}]");
+    }
+    s
+}
+
+fn toml_string(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+/// Measurements of one clamped pair: one row of six lengths per pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairMeasurements {
+    /// The clamped legs.
+    pub pair: ClampedPair,
+    /// The free leg that was driven (0-based), if recorded.
+    pub driven: Option<usize>,
+    /// Six leg lengths per measurement pose (clamped entries repeat the home length).
+    pub poses: Vec<[f64; 6]>,
+}
+
+/// A measurement session: the home lengths and one block per clamped pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurements {
+    /// The six leg lengths at home.
+    pub home: [f64; 6],
+    /// The clamped-pair blocks, in file order.
+    pub pairs: Vec<PairMeasurements>,
+}
+
+/// Checks applied when reading a measurement file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasurementChecks {
+    /// Largest accepted difference between a clamped leg's recorded length and its home length
+    /// (mm). Larger means the clamp slipped. Default 0.01 mm: ten times a 1 µm encoder's noise.
+    pub clamp_tolerance: f64,
+    /// Two poses of a pair whose free lengths all agree within this (mm) are the same pose, which
+    /// adds no information and makes stage 1 singular. Default 1e-6 mm.
+    pub identical_tolerance: f64,
+}
+
+impl Default for MeasurementChecks {
+    fn default() -> Self {
+        MeasurementChecks { clamp_tolerance: 0.01, identical_tolerance: 1e-6 }
+    }
+}
+
+#[derive(Debug, Deserialize)]
+struct RawPair {
+    clamped: Option<Vec<i64>>,
+    driven: Option<i64>,
+    poses: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawMeasurements {
+    units: Option<String>,
+    home: Option<Vec<f64>>,
+    pair: Option<Vec<RawPair>>,
+}
+
+fn length(key: String, x: f64) -> Result<f64, ModelError> {
+    if !x.is_finite() {
+        return Err(invalid(key, format!("length is not a finite number ({x})")));
+    }
+    if x <= 0.0 {
+        return Err(invalid(key, format!("length must be positive, got {x} mm")));
+    }
+    if x > MAX_LENGTH_MM {
+        return Err(invalid(
+            key,
+            format!("absurd length {x} mm (more than {MAX_LENGTH_MM} mm): lengths are in millimetres"),
+        ));
+    }
+    Ok(x)
+}
+
+fn six_lengths(key: &str, v: &[f64]) -> Result<[f64; 6], ModelError> {
+    if v.len() != 6 {
+        return Err(invalid(key, format!("expected 6 leg lengths (legs 1..6), got {}", v.len())));
+    }
+    let mut out = [0.0; 6];
+    for i in 0..6 {
+        out[i] = length(format!("{key}[{i}]"), v[i])?;
+    }
+    Ok(out)
+}
+
+fn clamped_pair(key: &str, v: &[i64]) -> Result<ClampedPair, ModelError> {
+    if v.len() != 2 {
+        return Err(invalid(key, format!("a pair clamps 2 legs, got {}", v.len())));
+    }
+    ClampedPair::new(v[0], v[1]).map_err(|e| e.at_key(key))
+}
+
+/// Parses and validates a measurement file with the default [`MeasurementChecks`].
+pub fn parse_measurements(text: &str) -> Result<Measurements, ModelError> {
+    parse_measurements_with(text, &MeasurementChecks::default())
+}
+
+/// Parses and validates a measurement file.
+///
+/// ```
+/// let text = "home = [600, 601, 602, 603, 604, 605]\n[[pair]]\nclamped = [1, 2]\nposes = [[600, 601, 610, 603, 604, 605]]\n";
+/// let m = platform_model::parse_measurements(text).unwrap();
+/// assert_eq!(m.pairs[0].poses[0][2], 610.0);
+/// let slipped = text.replace("[[600, 601,", "[[600, 601.5,");
+/// let err = platform_model::parse_measurements(&slipped).unwrap_err().to_string();
+/// assert!(err.contains("pair[0].poses[0][1]") && err.contains("slipped"), "{err}");
+/// ```
+pub fn parse_measurements_with(
+    text: &str,
+    checks: &MeasurementChecks,
+) -> Result<Measurements, ModelError> {
+    let raw: RawMeasurements = toml::from_str(text).map_err(syntax)?;
+    check_units(&raw.units)?;
+    let home = six_lengths(
+        "home",
+        raw.home.as_deref().ok_or_else(|| ModelError::MissingKey { key: "home".into() })?,
+    )?;
+    let raw_pairs = raw.pair.unwrap_or_default();
+    if raw_pairs.is_empty() {
+        return Err(ModelError::MissingKey { key: "pair (at least one [[pair]] block)".into() });
+    }
+    let mut pairs = Vec::with_capacity(raw_pairs.len());
+    for (b, rp) in raw_pairs.iter().enumerate() {
+        let key = format!("pair[{b}]");
+        let pair = clamped_pair(
+            &format!("{key}.clamped"),
+            rp.clamped
+                .as_deref()
+                .ok_or_else(|| ModelError::MissingKey { key: format!("{key}.clamped") })?,
+        )?;
+        let driven = match rp.driven {
+            None => None,
+            Some(d) => {
+                if !(1..=6).contains(&d) {
+                    return Err(invalid(format!("{key}.driven"), format!("leg number {d} is outside 1..6")));
+                }
+                let d = (d - 1) as usize;
+                if pair.is_clamped(d) {
+                    return Err(invalid(
+                        format!("{key}.driven"),
+                        format!("leg {} is clamped in this pair and cannot be driven", d + 1),
+                    ));
+                }
+                Some(d)
+            }
+        };
+        let raw_poses = rp
+            .poses
+            .as_ref()
+            .ok_or_else(|| ModelError::MissingKey { key: format!("{key}.poses") })?;
+        if raw_poses.is_empty() {
+            return Err(invalid(format!("{key}.poses"), "no poses"));
+        }
+        let mut poses: Vec<[f64; 6]> = Vec::with_capacity(raw_poses.len());
+        for (i, row) in raw_poses.iter().enumerate() {
+            let pkey = format!("{key}.poses[{i}]");
+            let l = six_lengths(&pkey, row)?;
+            for c in [pair.first(), pair.second()] {
+                let slip = (l[c] - home[c]).abs();
+                if slip > checks.clamp_tolerance {
+                    return Err(invalid(
+                        format!("{pkey}[{c}]"),
+                        format!(
+                            "clamped leg {} reads {} mm but {} mm at home: the clamp slipped ({:.4} mm > tolerance {} mm)",
+                            c + 1,
+                            l[c],
+                            home[c],
+                            slip,
+                            checks.clamp_tolerance
+                        ),
+                    ));
+                }
+            }
+            let free = pair.free_legs();
+            let same = |x: &[f64; 6], y: &[f64; 6]| {
+                free.iter().all(|&j| (x[j] - y[j]).abs() <= checks.identical_tolerance)
+            };
+            if same(&l, &home) {
+                return Err(invalid(
+                    pkey,
+                    "pose repeats the home lengths: a measurement pose must turn the platform away from home",
+                ));
+            }
+            if let Some(prev) = poses.iter().position(|p| same(p, &l)) {
+                return Err(invalid(
+                    pkey,
+                    format!("pose is identical to pose {prev} of this pair: each pose must be a different angle"),
+                ));
+            }
+            poses.push(l);
+        }
+        pairs.push(PairMeasurements { pair, driven, poses });
+    }
+    Ok(Measurements { home, pairs })
+}
+
+fn fmt_lengths(l: &[f64; 6]) -> String {
+    let v: Vec<String> = l.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", v.join(", "))
+}
+
+/// Writes a measurement file; `comment` lines go at the top.
+///
+/// ```
+/// use platform_model::{Measurements, PairMeasurements, ClampedPair};
+/// let m = Measurements { home: [600.0; 6], pairs: vec![PairMeasurements {
+///     pair: ClampedPair::new(1, 2).unwrap(), driven: Some(2), poses: vec![[600.0, 600.0, 612.5, 598.25, 601.0, 603.0]] }] };
+/// let text = platform_model::write_measurements(&m, &[]);
+/// assert_eq!(platform_model::parse_measurements(&text).unwrap(), m);
+/// ```
+pub fn write_measurements(m: &Measurements, comment: &[&str]) -> String {
+    let mut s = String::new();
+    for line in comment {
+        let _ = writeln!(s, "# {line}");
+    }
+    let _ = writeln!(s, "units = \"mm\"");
+    let _ = writeln!(s, "home = {}", fmt_lengths(&m.home));
+    for p in &m.pairs {
+        let [a, b] = p.pair.legs();
+        let _ = writeln!(s, "\n[[pair]]\nclamped = [{a}, {b}]");
+        if let Some(d) = p.driven {
+            let _ = writeln!(s, "driven = {}", d + 1);
+        }
+        let rows: Vec<String> = p.poses.iter().map(fmt_lengths).collect();
+        let _ = writeln!(s, "poses = [\n    {},\n]", rows.join(",\n    "));
+    }
+    s
+}
+
+/// Measurement noise added by the simulator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Noise {
+    /// Exact lengths.
+    None,
+    /// Uniform on [−amplitude, amplitude] (mm).
+    Uniform {
+        /// Half-width a (mm).
+        amplitude: f64,
+    },
+    /// Gaussian with standard deviation sigma (mm).
+    Gaussian {
+        /// Standard deviation (mm).
+        sigma: f64,
+    },
+}
+
+impl Noise {
+    /// Standard deviation of one length error: a/√3 for uniform noise.
+    ///
+    /// ```
+    /// use platform_model::Noise;
+    /// approx::assert_relative_eq!(Noise::Uniform { amplitude: 3f64.sqrt() }.sigma(), 1.0);
+    /// ```
+    pub fn sigma(&self) -> f64 {
+        match *self {
+            Noise::None => 0.0,
+            Noise::Uniform { amplitude } => amplitude / 3f64.sqrt(),
+            Noise::Gaussian { sigma } => sigma,
+        }
+    }
+}
+
+/// How one pair's poses are specified in a protocol.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// Rotation angles (radians) about the pair's axis.
+    Angles(Vec<f64>),
+    /// Commanded lengths of a driven leg; the angle follows in closed form.
+    Driven {
+        /// Driven leg (0-based).
+        leg: usize,
+        /// Commanded lengths (mm).
+        lengths: Vec<f64>,
+        /// Optional approximate angles (radians) choosing, for each length, which of its two
+        /// closed-form angles is meant (the nearer one). Without them the smaller |θ| is taken.
+        hints: Option<Vec<f64>>,
+    },
+}
+
+/// One pair of a protocol.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProtocolPair {
+    /// The clamped legs.
+    pub pair: ClampedPair,
+    /// The poses.
+    pub motion: Motion,
+}
+
+/// A simulation protocol: noise, seed and the poses of each pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Protocol {
+    /// Noise added to every recorded length.
+    pub noise: Noise,
+    /// Seed of the noise generator (same seed, same noise).
+    pub seed: u64,
+    /// Pairs in measurement order.
+    pub pairs: Vec<ProtocolPair>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawNoise {
+    kind: Option<String>,
+    amplitude: Option<f64>,
+    sigma: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawProtocolPair {
+    clamped: Option<Vec<i64>>,
+    angles: Option<Vec<f64>>,
+    driven: Option<i64>,
+    lengths: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawProtocol {
+    noise: Option<RawNoise>,
+    seed: Option<i64>,
+    pair: Option<Vec<RawProtocolPair>>,
+}
+
+fn nonneg(key: &str, x: Option<f64>) -> Result<f64, ModelError> {
+    let x = x.ok_or_else(|| ModelError::MissingKey { key: key.into() })?;
+    if !x.is_finite() || x < 0.0 {
+        return Err(invalid(key, format!("must be a finite number >= 0, got {x}")));
+    }
+    Ok(x)
+}
+
+/// Parses and validates a protocol file.
+///
+/// ```
+/// let p = platform_model::parse_protocol("seed = 3\nnoise = { kind = \"uniform\", amplitude = 0.001 }\n[[pair]]\nclamped = [1, 2]\nangles = [-40, -15, 20, 45]\n").unwrap();
+/// assert_eq!(p.seed, 3);
+/// let err = platform_model::parse_protocol("noise = { kind = \"pink\" }\n[[pair]]\nclamped = [1, 2]\nangles = [10]\n").unwrap_err();
+/// assert!(err.to_string().contains("noise.kind"));
+/// ```
+pub fn parse_protocol(text: &str) -> Result<Protocol, ModelError> {
+    let raw: RawProtocol = toml::from_str(text).map_err(syntax)?;
+    let noise = match raw.noise {
+        None => Noise::None,
+        Some(n) => match n.kind.as_deref() {
+            None | Some("none") => Noise::None,
+            Some("uniform") => Noise::Uniform { amplitude: nonneg("noise.amplitude", n.amplitude)? },
+            Some("gaussian") => Noise::Gaussian { sigma: nonneg("noise.sigma", n.sigma)? },
+            Some(other) => {
+                return Err(invalid(
+                    "noise.kind",
+                    format!("unknown noise kind \"{other}\" (expected \"uniform\", \"gaussian\" or \"none\")"),
+                ));
+            }
+        },
+    };
+    let seed = match raw.seed {
+        None => 0,
+        Some(s) if s >= 0 => s as u64,
+        Some(s) => return Err(invalid("seed", format!("must be >= 0, got {s}"))),
+    };
+    let raw_pairs = raw.pair.unwrap_or_default();
+    if raw_pairs.is_empty() {
+        return Err(ModelError::MissingKey { key: "pair (at least one [[pair]] block)".into() });
+    }
+    let mut pairs = Vec::new();
+    for (b, rp) in raw_pairs.iter().enumerate() {
+        let key = format!("pair[{b}]");
+        let pair = clamped_pair(
+            &format!("{key}.clamped"),
+            rp.clamped
+                .as_deref()
+                .ok_or_else(|| ModelError::MissingKey { key: format!("{key}.clamped") })?,
+        )?;
+        let angles = match &rp.angles {
+            None => None,
+            Some(a) => {
+                if a.is_empty() {
+                    return Err(invalid(format!("{key}.angles"), "no angles"));
+                }
+                let mut out = Vec::with_capacity(a.len());
+                for (i, x) in a.iter().enumerate() {
+                    if !x.is_finite() || x.abs() > 180.0 {
+                        return Err(invalid(
+                            format!("{key}.angles[{i}]"),
+                            format!("angle must be finite degrees in [-180, 180], got {x}"),
+                        ));
+                    }
+                    out.push(x.to_radians());
+                }
+                Some(out)
+            }
+        };
+        let motion = match (rp.driven, &rp.lengths) {
+            (Some(d), Some(lengths)) => {
+                if !(1..=6).contains(&d) {
+                    return Err(invalid(format!("{key}.driven"), format!("leg number {d} is outside 1..6")));
+                }
+                let leg = (d - 1) as usize;
+                if pair.is_clamped(leg) {
+                    return Err(invalid(
+                        format!("{key}.driven"),
+                        format!("leg {d} is clamped in this pair and cannot be driven"),
+                    ));
+                }
+                if lengths.is_empty() {
+                    return Err(invalid(format!("{key}.lengths"), "no lengths"));
+                }
+                for (i, x) in lengths.iter().enumerate() {
+                    length(format!("{key}.lengths[{i}]"), *x)?;
+                }
+                if let Some(a) = &angles
+                    && a.len() != lengths.len()
+                {
+                    return Err(invalid(
+                        format!("{key}.angles"),
+                        format!("{} angles given as hints for {} lengths", a.len(), lengths.len()),
+                    ));
+                }
+                Motion::Driven { leg, lengths: lengths.clone(), hints: angles }
+            }
+            (Some(_), None) => return Err(ModelError::MissingKey { key: format!("{key}.lengths") }),
+            (None, Some(_)) => return Err(ModelError::MissingKey { key: format!("{key}.driven") }),
+            (None, None) => match angles {
+                Some(a) => Motion::Angles(a),
+                None => {
+                    return Err(ModelError::MissingKey {
+                        key: format!("{key}.angles (or driven and lengths)"),
+                    });
+                }
+            },
+        };
+        pairs.push(ProtocolPair { pair, motion });
+    }
+    Ok(Protocol { noise, seed, pairs })
+}
+
+fn fmt_list(v: &[f64]) -> String {
+    let s: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", s.join(", "))
+}
+
+/// Writes a protocol file (angles in degrees); `comment` lines go at the top.
+///
+/// ```
+/// let p = platform_model::parse_protocol("seed = 3\n[[pair]]\nclamped = [1, 4]\ndriven = 2\nlengths = [610.5, 590.0]\nangles = [30, -30]\n").unwrap();
+/// let back = platform_model::parse_protocol(&platform_model::write_protocol(&p, &["x"])).unwrap();
+/// assert_eq!(back.seed, 3);
+/// assert_eq!(back.pairs[0].pair, p.pairs[0].pair);
+/// ```
+pub fn write_protocol(p: &Protocol, comment: &[&str]) -> String {
+    let mut s = String::new();
+    for line in comment {
+        let _ = writeln!(s, "# {line}");
+    }
+    let _ = match p.noise {
+        Noise::None => writeln!(s, "noise = {{ kind = \"none\" }}"),
+        Noise::Uniform { amplitude } => writeln!(s, "noise = {{ kind = \"uniform\", amplitude = {amplitude:?} }}"),
+        Noise::Gaussian { sigma } => writeln!(s, "noise = {{ kind = \"gaussian\", sigma = {sigma:?} }}"),
+    };
+    let _ = writeln!(s, "seed = {}", p.seed);
+    for pp in &p.pairs {
+        let [a, b] = pp.pair.legs();
+        let _ = writeln!(s, "\n[[pair]]\nclamped = [{a}, {b}]");
+        match &pp.motion {
+            Motion::Angles(a) => {
+                let deg: Vec<f64> = a.iter().map(|x| x.to_degrees()).collect();
+                let _ = writeln!(s, "angles = {}", fmt_list(&deg));
+            }
+            Motion::Driven { leg, lengths, hints } => {
+                let _ = writeln!(s, "driven = {}\nlengths = {}", leg + 1, fmt_list(lengths));
+                if let Some(h) = hints {
+                    let deg: Vec<f64> = h.iter().map(|x| x.to_degrees()).collect();
+                    let _ = writeln!(s, "# approximate angles: for each length, the nearer of its two angles is meant");
+                    let _ = writeln!(s, "angles = {}", fmt_list(&deg));
+                }
+            }
+        }
+    }
+    s
+}

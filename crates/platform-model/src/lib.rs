@@ -1,0 +1,98 @@
+//! # platform-model
+//!
+//! The geometry of a Gough–Stewart platform (hexapod), its kinematics, and an exact simulation of
+//! the clamped-pair self-calibration protocol (D. Daney, IFToMM 1999).
+//!
+//! ## The model
+//!
+//! Leg i joins base point Aᵢ (base frame) to platform point Bᵢ (platform frame). At a pose
+//! `X = (R, p)` (platform frame → base frame) its length is the inverse kinematics
+//!
+//! ```text
+//! Lᵢ(X) = | Aᵢ − (R Bᵢ + p) |.
+//! ```
+//!
+//! **Clamped pair (p, k).** With legs p and k clamped at the home pose, their platform joints
+//! cannot move and the platform turns by θ about the axis from b_p towards b_k (right-hand rule):
+//! `B ↦ b_p + R(v, θ)(B − b_p)` with the Rodrigues matrix
+//! `R(v, θ) = I + sin θ [v]× + (1 − cos θ)[v]×²`. Each free leg's squared length is then a
+//! sinusoid `ℓ²(θ) = K − 2(P cos θ − Q sin θ)`, which gives the driven-leg angles in closed form
+//! and the reachable angle interval within the leg strokes ([`Geometry::reachable_interval`]).
+//!
+//! **Home frame.** Origin b₁, +x towards b₂, b₃ in the xy-plane with y > 0 ([`HomeFrame`]); leg
+//! lengths do not depend on the frame, and in this frame the 27 calibrated numbers are a₂..a₆,
+//! x₂, x₃, y₃, b₄..b₆.
+//!
+//! ## Example
+//!
+//! ```
+//! use platform_model::{builtin, parse_protocol, simulate};
+//! let truth = builtin("nategh-agheli-2009-measured")?;
+//! let protocol = parse_protocol(r#"
+//!     noise = { kind = "uniform", amplitude = 0.001 }
+//!     seed = 1
+//!     [[pair]]
+//!     clamped = [1, 2]
+//!     angles = [-40.0, -15.0, 20.0, 45.0]
+//! "#)?;
+//! let sim = simulate(&truth, &protocol)?;
+//! assert_eq!(sim.measurements.pairs[0].poses.len(), 4);
+//! // every recorded length is within the noise amplitude of the exact one
+//! let pair = sim.measurements.pairs[0].pair;
+//! let exact = truth.pair_leg_lengths(pair, 20f64.to_radians());
+//! assert!((sim.measurements.pairs[0].poses[2][3] - exact[3]).abs() <= 0.001);
+//! # Ok::<(), platform_model::ModelError>(())
+//! ```
+//!
+//! ## Dependencies
+//!
+//! - `nalgebra`: small fixed-size vectors and matrices (3-vectors, 3×3 rotations).
+//! - `serde` + `toml`: the robot, measurement and protocol files.
+//! - `rand`, `rand_chacha`, `rand_distr`: seeded, portable, reproducible measurement noise
+//!   (ChaCha8 gives the same stream on every platform).
+//! - `thiserror`: the typed [`ModelError`].
+//! - `proptest` (optional, feature `proptest-support`): strategies for random platforms.
+#![deny(missing_docs)]
+
+mod builtin;
+mod error;
+mod files;
+mod frame;
+mod geometry;
+mod pair;
+mod rotation;
+mod simulate;
+#[cfg(feature = "proptest-support")]
+pub mod strategies;
+
+pub use builtin::{BUILTINS, Builtin, SymmetricHexapod, builtin};
+pub use error::ModelError;
+pub use files::{
+    MAX_LENGTH_MM, MeasurementChecks, Measurements, Motion, Noise, PairMeasurements, Protocol,
+    ProtocolPair, parse_measurements, parse_measurements_with, parse_protocol, parse_robot,
+    write_measurements, write_protocol, write_robot,
+};
+pub use frame::{HomeFrame, HomeGeometry};
+pub use geometry::{COINCIDENCE_TOLERANCE_MM, Geometry, ROTATION_TOLERANCE};
+pub use pair::{AngleInterval, ClampedPair, LegSinusoid, wrap};
+pub use rotation::{Pose, cross_matrix, rodrigues, rodrigues_dtheta, rotate_about_line};
+pub use simulate::{Simulation, pair_angles, simulate};
+
+/// Loads a robot from `builtin:NAME` or from a file path.
+///
+/// ```
+/// let g = platform_model::load_robot("builtin:nategh-agheli-2009").unwrap();
+/// assert_eq!(g.name(), "nategh-agheli-2009");
+/// assert!(platform_model::load_robot("/no/such/file.toml").is_err());
+/// ```
+pub fn load_robot(spec: &str) -> Result<Geometry, ModelError> {
+    match spec.strip_prefix("builtin:") {
+        Some(name) => builtin(name),
+        None => parse_robot(&read_file(spec)?),
+    }
+}
+
+/// Reads a whole text file, with an error naming the path.
+pub fn read_file(path: &str) -> Result<String, ModelError> {
+    std::fs::read_to_string(path).map_err(|e| ModelError::Io { path: path.to_string(), message: e.to_string() })
+}

@@ -1,0 +1,257 @@
+//! Simulation of the clamped-pair measurement protocol.
+//!
+//! The true geometry is driven through each pair's poses exactly (closed-form angles for driven
+//! legs), and every recorded length gets independent noise from a seeded ChaCha8 generator: the
+//! six home lengths first, then pair by pair, pose by pose, the four free legs in leg order.
+//! Clamped legs' entries repeat their (noisy) home value, as the measurement file format says.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::error::ModelError;
+use crate::files::{Measurements, Motion, Noise, PairMeasurements, Protocol};
+use crate::geometry::Geometry;
+use crate::pair::wrap;
+
+/// The result of a simulation: the measurement file's content and the true angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// What the robot's encoders would have recorded.
+    pub measurements: Measurements,
+    /// The true angle (radians) of every pose, pair by pair.
+    pub angles: Vec<Vec<f64>>,
+}
+
+struct NoiseSource {
+    rng: ChaCha8Rng,
+    noise: Noise,
+    normal: Option<Normal<f64>>,
+}
+
+impl NoiseSource {
+    fn new(noise: Noise, seed: u64) -> Self {
+        let normal = match noise {
+            Noise::Gaussian { sigma } => Normal::new(0.0, sigma).ok(),
+            _ => None,
+        };
+        NoiseSource { rng: ChaCha8Rng::seed_from_u64(seed), noise, normal }
+    }
+    fn sample(&mut self) -> f64 {
+        match self.noise {
+            Noise::None => 0.0,
+            Noise::Uniform { amplitude } => {
+                if amplitude > 0.0 {
+                    self.rng.random_range(-amplitude..=amplitude)
+                } else {
+                    0.0
+                }
+            }
+            Noise::Gaussian { .. } => self.normal.map_or(0.0, |n| n.sample(&mut self.rng)),
+        }
+    }
+}
+
+/// The angles (radians) of one pair's poses, resolving driven-leg lengths in closed form.
+pub fn pair_angles(
+    g: &Geometry,
+    pair: crate::ClampedPair,
+    motion: &Motion,
+) -> Result<Vec<f64>, ModelError> {
+    match motion {
+        Motion::Angles(a) => Ok(a.clone()),
+        Motion::Driven { leg, lengths, hints } => lengths
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                let [t1, t2] = g.driven_angles(pair, *leg, *l)?;
+                let pick = match hints.as_ref().and_then(|h| h.get(i)) {
+                    Some(h) => {
+                        if wrap(t1 - h).abs() <= wrap(t2 - h).abs() {
+                            t1
+                        } else {
+                            t2
+                        }
+                    }
+                    None => {
+                        if t1.abs() <= t2.abs() {
+                            t1
+                        } else {
+                            t2
+                        }
+                    }
+                };
+                Ok(pick)
+            })
+            .collect(),
+    }
+}
+
+/// Simulates a protocol on a geometry.
+///
+/// With a stroke on the geometry, a pose that would take a leg out of it is refused.
+///
+/// ```
+/// use platform_model::{simulate, parse_protocol, SymmetricHexapod, ClampedPair};
+/// let g = SymmetricHexapod::default().build().unwrap();
+/// let p = parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [-40, -15, 20, 45]\n").unwrap();
+/// let sim = simulate(&g, &p).unwrap();
+/// let exact = g.pair_leg_lengths(ClampedPair::new(1, 2).unwrap(), 20f64.to_radians());
+/// approx::assert_relative_eq!(sim.measurements.pairs[0].poses[2][3], exact[3], epsilon = 1e-9);
+/// ```
+pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelError> {
+    let mut noise = NoiseSource::new(protocol.noise, protocol.seed);
+    let exact_home = g.home_lengths();
+    let home: [f64; 6] = std::array::from_fn(|i| exact_home[i] + noise.sample());
+    let mut pairs = Vec::with_capacity(protocol.pairs.len());
+    let mut all_angles = Vec::with_capacity(protocol.pairs.len());
+    for (b, pp) in protocol.pairs.iter().enumerate() {
+        let angles = pair_angles(g, pp.pair, &pp.motion).map_err(|e| e.at_key(format!("pair[{b}]")))?;
+        let mut poses = Vec::with_capacity(angles.len());
+        for (i, &theta) in angles.iter().enumerate() {
+            let exact = g.pair_leg_lengths(pp.pair, theta);
+            if let Some([min, max]) = g.stroke() {
+                for j in pp.pair.free_legs() {
+                    if exact[j] < min || exact[j] > max {
+                        return Err(ModelError::InvalidKey {
+                            key: format!("pair[{b}] pose {i}"),
+                            problem: format!(
+                                "at {:.4}° leg {} would be {:.4} mm, outside the stroke {min}..{max} mm",
+                                theta.to_degrees(),
+                                j + 1,
+                                exact[j]
+                            ),
+                        });
+                    }
+                }
+            }
+            let mut row = home;
+            for j in pp.pair.free_legs() {
+                row[j] = exact[j] + noise.sample();
+            }
+            poses.push(row);
+        }
+        let driven = match &pp.motion {
+            Motion::Driven { leg, .. } => Some(*leg),
+            Motion::Angles(_) => None,
+        };
+        pairs.push(PairMeasurements { pair: pp.pair, driven, poses });
+        all_angles.push(angles);
+    }
+    Ok(Simulation { measurements: Measurements { home, pairs }, angles: all_angles })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ClampedPair, ProtocolPair, SymmetricHexapod};
+    use approx::assert_relative_eq;
+
+    fn protocol(noise: Noise, seed: u64, poses: usize) -> Protocol {
+        let angles: Vec<f64> = (0..poses).map(|i| (-0.8 + 1.6 * i as f64 / poses as f64) + 0.01).collect();
+        Protocol {
+            noise,
+            seed,
+            pairs: (2..=5)
+                .map(|k| ProtocolPair {
+                    pair: ClampedPair::new(1, k).unwrap(),
+                    motion: Motion::Angles(angles.clone()),
+                })
+                .collect(),
+        }
+    }
+
+    fn errors(g: &Geometry, p: &Protocol) -> Vec<f64> {
+        let noisy = simulate(g, p).unwrap();
+        let exact = simulate(g, &Protocol { noise: Noise::None, ..p.clone() }).unwrap();
+        let mut out: Vec<f64> = (0..6).map(|i| noisy.measurements.home[i] - exact.measurements.home[i]).collect();
+        for (pn, pe) in noisy.measurements.pairs.iter().zip(&exact.measurements.pairs) {
+            for (rn, re) in pn.poses.iter().zip(&pe.poses) {
+                for j in pn.pair.free_legs() {
+                    out.push(rn[j] - re[j]);
+                }
+            }
+        }
+        out
+    }
+
+    fn mean_sd(v: &[f64]) -> (f64, f64) {
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
+    }
+
+    #[test]
+    fn uniform_noise_statistics_within_sampling_error() {
+        let g = SymmetricHexapod::default().build().unwrap();
+        let a = 0.001;
+        let e = errors(&g, &protocol(Noise::Uniform { amplitude: a }, 7, 500));
+        let n = e.len() as f64; // 8006 samples
+        let (m, sd) = mean_sd(&e);
+        let sigma = a / 3f64.sqrt();
+        // mean: 5 standard errors; sd: the sd of a sample sd of uniform noise is about sigma·0.45/√n
+        assert!(m.abs() < 5.0 * sigma / n.sqrt(), "mean {m}");
+        assert!((sd - sigma).abs() < 5.0 * 0.45 * sigma / n.sqrt(), "sd {sd} vs {sigma}");
+        assert!(e.iter().all(|x| x.abs() <= a));
+        assert!(e.iter().cloned().fold(0.0f64, f64::max) > 0.99 * a);
+    }
+
+    #[test]
+    fn gaussian_noise_statistics_within_sampling_error() {
+        let g = SymmetricHexapod::default().build().unwrap();
+        let s = 0.002;
+        let e = errors(&g, &protocol(Noise::Gaussian { sigma: s }, 11, 500));
+        let n = e.len() as f64;
+        let (m, sd) = mean_sd(&e);
+        assert!(m.abs() < 5.0 * s / n.sqrt(), "mean {m}");
+        // sd of the sample sd of a Gaussian: sigma/√(2n)
+        assert!((sd - s).abs() < 5.0 * s / (2.0 * n).sqrt(), "sd {sd}");
+    }
+
+    #[test]
+    fn seeded_and_reproducible_and_clamped_repeat_home() {
+        let g = SymmetricHexapod::default().build().unwrap();
+        let p = protocol(Noise::Uniform { amplitude: 0.01 }, 5, 4);
+        let a = simulate(&g, &p).unwrap();
+        assert_eq!(a, simulate(&g, &p).unwrap());
+        let other = simulate(&g, &Protocol { seed: 6, ..p.clone() }).unwrap();
+        assert_ne!(a.measurements, other.measurements);
+        for pm in &a.measurements.pairs {
+            for row in &pm.poses {
+                assert_eq!(row[pm.pair.first()], a.measurements.home[pm.pair.first()]);
+                assert_eq!(row[pm.pair.second()], a.measurements.home[pm.pair.second()]);
+            }
+        }
+    }
+
+    #[test]
+    fn driven_lengths_reproduce_their_angles() {
+        let g = SymmetricHexapod::default().build().unwrap();
+        let pair = ClampedPair::new(1, 3).unwrap();
+        let truth = [-0.9, -0.2, 0.3, 1.0];
+        let lengths: Vec<f64> = truth.iter().map(|t| g.pair_leg_lengths(pair, *t)[3]).collect();
+        let hinted = Motion::Driven {
+            leg: 3,
+            lengths: lengths.clone(),
+            hints: Some(truth.iter().map(|t| t + 0.05).collect()),
+        };
+        let got = pair_angles(&g, pair, &hinted).unwrap();
+        for (a, b) in got.iter().zip(truth) {
+            assert_relative_eq!(*a, b, epsilon = 1e-9);
+        }
+        // without hints, each length maps to one of its two angles, and reproduces the length
+        let free = pair_angles(&g, pair, &Motion::Driven { leg: 3, lengths: lengths.clone(), hints: None }).unwrap();
+        for (t, l) in free.iter().zip(&lengths) {
+            assert_relative_eq!(g.pair_leg_lengths(pair, *t)[3], *l, epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn stroke_violations_are_refused() {
+        let g = SymmetricHexapod::default().build().unwrap();
+        let home = g.home_lengths()[0];
+        let g = g.with_stroke([home - 5.0, home + 5.0]).unwrap();
+        let err = simulate(&g, &protocol(Noise::None, 0, 4)).unwrap_err();
+        assert!(err.to_string().contains("outside the stroke"), "{err}");
+    }
+}
