@@ -1,1 +1,54 @@
-fn main(){}
+//! Criterion benches of the bezoutian crate.
+use bezoutian::{cayley_bezout_matrix, univariate_roots, RootMethod, RootOptions, UniPoly};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+
+fn g_curve(w1: f64, w2: f64) -> [UniPoly<f64>; 3] {
+    let a = w1 * (w1 + 1.0);
+    let b = w2 * (w2 + 1.0);
+    let c = 2.0 * w1 * w2;
+    [UniPoly::new(vec![0.0, 0.0, a]), UniPoly::new(vec![0.0, c]), UniPoly::new(vec![b, 0.0, a + b + c])]
+}
+
+fn bench_univariate(c: &mut Criterion) {
+    // degree 8 with 8 simple roots (real and complex)
+    let roots = [-2.0, -0.7, 0.4, 1.9];
+    let mut p = UniPoly::new(vec![1.0]);
+    for r in roots {
+        p = &p * &UniPoly::new(vec![-r, 1.0]);
+    }
+    for (a, b) in [(0.3, 1.1), (-1.2, 0.5)] {
+        p = &p * &UniPoly::new(vec![a * a + b * b, -2.0 * a, 1.0]);
+    }
+    let aberth = RootOptions::default();
+    let companion = RootOptions { method: RootMethod::Companion, ..Default::default() };
+    c.bench_function("univariate_roots_deg8_aberth", |b| b.iter(|| univariate_roots(black_box(&p), &aberth).unwrap()));
+    c.bench_function("univariate_roots_deg8_companion", |b| b.iter(|| univariate_roots(black_box(&p), &companion).unwrap()));
+}
+
+fn bench_stage1(c: &mut Criterion) {
+    let g3 = g_curve(0.7, -0.35);
+    let g4 = g_curve(-1.9, 0.52);
+    let opts = RootOptions::default();
+    c.bench_function("stage1_pair_bezout_det_roots_t2", |b| {
+        b.iter(|| {
+            let m = cayley_bezout_matrix(black_box(&g3), black_box(&g4));
+            let r = m.det();
+            let roots = univariate_roots(&r, &opts).unwrap();
+            let mut t2 = Vec::with_capacity(roots.len());
+            for root in &roots {
+                let z = root.value;
+                let e = |i, j| {
+                    let p: &UniPoly<f64> = m.get(i, j);
+                    p.coeffs().iter().rev().fold(num_complex::Complex64::new(0.0, 0.0), |acc, c| acc * z + c)
+                };
+                let (a, bb) = (e(0, 0), e(0, 1));
+                t2.push(if bb.norm() > 0.0 { -a / bb } else { -e(1, 0) / e(1, 1) });
+            }
+            t2
+        })
+    });
+}
+
+criterion_group!(benches, bench_univariate, bench_stage1);
+criterion_main!(benches);

@@ -32,10 +32,12 @@ pub struct RootOptions {
     /// multiplicity `m` perturbed by rounding spreads like `eps^(1/m)` (1.2e-4 for `m = 4`).
     pub cluster_tol: f64,
     /// A candidate merge is accepted only if the relative backward error
-    /// `|p(c)| / sum |c_i| |c|^i` at the merged mean `c` is at most this. Default `1e-11`
-    /// (Horner's own rounding is `2 d eps`, i.e. ~4e-15 at degree 8): at the mean of a true
-    /// `m`-fold cluster `p` is at rounding level, at the midpoint of two distinct roots it
-    /// is not.
+    /// `|p(c)| / sum |c_i| |c|^i` at the merged mean `c` is at most
+    /// `max(cluster_residual_tol, 4 (d+1) eps)` (the second term is Horner's own rounding
+    /// level at degree `d`). Default `1e-13`: at the mean of a true `m`-fold cluster `p` is
+    /// at rounding level (the members sit at distance `r ~ eps^(1/m)` and `r^m ~ eps`), at
+    /// the midpoint of two distinct roots a relative distance `δ` apart it is about `δ²`,
+    /// so distinct roots closer than about `3e-7` relative are reported as one double root.
     pub cluster_residual_tol: f64,
     /// A root `z` is real when `|Im z| <= real_tol * max(1, |z|) + cluster radius`.
     /// Default `1e-8` (simple roots come out with `|Im| ~ 1e-16 |z|`; the margin covers
@@ -54,7 +56,7 @@ impl Default for RootOptions {
         RootOptions {
             zero_coeff_tol: 1e-12,
             cluster_tol: 1e-3,
-            cluster_residual_tol: 1e-11,
+            cluster_residual_tol: 1e-13,
             real_tol: 1e-8,
             max_iterations: 200,
             polish_iterations: 3,
@@ -422,6 +424,7 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
     let mut groups: Vec<Vec<Complex64>> = z.iter().map(|w| vec![*w]).collect();
     let mean = |g: &[Complex64]| g.iter().sum::<Complex64>() / g.len() as f64;
     let mut rejected: Vec<(Complex64, Complex64)> = Vec::new();
+    let merge_tol = opts.cluster_residual_tol.max(4.0 * q.len() as f64 * f64::EPSILON);
     loop {
         let means: Vec<Complex64> = groups.iter().map(|g| mean(g)).collect();
         let mut best: Option<(f64, usize, usize)> = None;
@@ -445,7 +448,7 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
         let mut merged = groups[a].clone();
         merged.extend_from_slice(&groups[b]);
         let c = mean(&merged);
-        if backward_error(q, c) <= opts.cluster_residual_tol {
+        if backward_error(q, c) <= merge_tol {
             groups[a] = merged;
             groups.swap_remove(b);
             rejected.clear();

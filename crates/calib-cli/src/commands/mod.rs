@@ -1,0 +1,19 @@
+//! One module per subcommand. Each exposes `run(args, out)`: it validates its arguments, does the
+//! work, writes its report to `out` (never to the terminal directly) and returns a [`CliError`]
+//! on failure.
+
+use std::io::Write;
+
+use crate::args::Command;
+use crate::error::CliError;
+
+pub mod robots;
+pub mod simulate;
+
+/// Runs one subcommand.
+pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> {
+    match command {
+        Command::Robots(args) => robots::run(args, out),
+        Command::Simulate(args) => simulate::run(args, out),
+    }
+}

@@ -1,0 +1,137 @@
+//! Output files: never onto an input, and atomically (a temporary file in the target's directory,
+//! flushed to disk, then renamed onto the target), so a failed or interrupted command leaves the
+//! target as it was.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::error::CliError;
+
+/// Refuses an output path that designates one of the input files (after resolving `.`, `..` and
+/// symbolic links). Inputs that do not exist as files (e.g. `builtin:NAME`) cannot be overwritten
+/// and are skipped.
+pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+    let Some(out) = resolve(output) else {
+        return Ok(());
+    };
+    for input in inputs {
+        if let Ok(inp) = fs::canonicalize(input)
+            && inp == out
+        {
+            return Err(CliError::WouldOverwriteInput {
+                output: output.display().to_string(),
+                input: input.display().to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The absolute, symlink-free path a (possibly not yet existing) file would have.
+fn resolve(path: &Path) -> Option<PathBuf> {
+    if let Ok(p) = fs::canonicalize(path) {
+        return Some(p);
+    }
+    let name = path.file_name()?;
+    let dir = fs::canonicalize(parent_dir(path)).ok()?;
+    Some(dir.join(name))
+}
+
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+/// Writes `contents` to `path` atomically: the target is either untouched or holds all of
+/// `contents`. An existing target keeps its permissions; a new one is created `rw-r--r--` on Unix.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
+    let err = |source| CliError::Write { path: path.display().to_string(), source };
+    let dir = parent_dir(path);
+    if !dir.is_dir() {
+        let missing = format!("directory {} does not exist", dir.display());
+        return Err(err(std::io::Error::new(std::io::ErrorKind::NotFound, missing)));
+    }
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
+    tmp.write_all(contents).map_err(err)?;
+    let permissions = match fs::metadata(path) {
+        Ok(m) => Some(m.permissions()),
+        Err(_) => default_permissions(),
+    };
+    if let Some(p) = permissions {
+        tmp.as_file().set_permissions(p).map_err(err)?;
+    }
+    tmp.as_file().sync_all().map_err(err)?;
+    tmp.persist(path).map_err(|e| err(e.error))?;
+    sync_dir(dir);
+    Ok(())
+}
+
+#[cfg(unix)]
+fn default_permissions() -> Option<fs::Permissions> {
+    use std::os::unix::fs::PermissionsExt;
+    Some(fs::Permissions::from_mode(0o644))
+}
+
+#[cfg(not(unix))]
+fn default_permissions() -> Option<fs::Permissions> {
+    None
+}
+
+/// Makes the rename durable. Best effort: the file itself is already complete on disk.
+fn sync_dir(dir: &Path) {
+    #[cfg(unix)]
+    if let Ok(d) = fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temporaries() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out.toml");
+        write_atomic(&target, b"first").unwrap();
+        write_atomic(&target, b"second").unwrap();
+        assert_eq!(fs::read(&target).unwrap(), b"second");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn write_into_missing_directory_fails_and_names_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("no-such-dir").join("out.toml");
+        let e = write_atomic(&target, b"x").unwrap_err();
+        assert!(e.to_string().contains("no-such-dir"), "{e}");
+        assert_eq!(e.exit_code(), 2);
+    }
+
+    #[test]
+    fn output_onto_input_is_refused_through_dot_dot_and_links() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("in.toml");
+        fs::write(&input, "x").unwrap();
+        let sub = dir.path().join("sub");
+        fs::create_dir(&sub).unwrap();
+        let devious = sub.join("..").join("in.toml");
+        assert!(matches!(
+            ensure_not_input(&devious, &[&input]),
+            Err(CliError::WouldOverwriteInput { .. })
+        ));
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("link.toml");
+            std::os::unix::fs::symlink(&input, &link).unwrap();
+            assert!(ensure_not_input(&link, &[&input]).is_err());
+        }
+        assert!(ensure_not_input(&dir.path().join("new.toml"), &[&input]).is_ok());
+        assert!(ensure_not_input(&input, &[Path::new("builtin:x")]).is_ok());
+    }
+}
