@@ -1,6 +1,88 @@
-//! calib-solver (in progress)
+//! # calib-solver
+//!
+//! Self-calibration of a Gough–Stewart platform from its own leg lengths (after D. Daney,
+//! *Self calibration of Gough platform using leg mobility constraints*, IFToMM 1999), with the
+//! corrections of `docs/method.md`.
+//!
+//! ## The problem
+//!
+//! Legs 1 and k are clamped at a home pose, so the platform can only turn by θ about the axis
+//! through b₁ and b_k; one free leg is driven to N_k ≥ 4 lengths and the four free lengths are
+//! recorded. In the home frame (origin b₁, x towards b₂, b₃ in the xy-plane), free leg j at pose i:
+//!
+//! ```text
+//! L_ij² = |a_j − R(v_k, θ_i) b_j|²,   v_k = b_k/|b_k|,
+//! d_ij = (L_ij² − L_0j²)/2 = (1 − cos θ_i) X_j + sin θ_i Y_j,
+//! X_j = b_jᵀ(I − v_k v_kᵀ) a_j,   Y_j = b_jᵀ [v_k]× a_j.
+//! ```
+//!
+//! 1. **Stage 1** ([`stage1_bezoutian`]): per pair, D = F H has rank 2; the left null space gives
+//!    bidegree-(2,2) curves in the half-angle tangents, and their Cayley–Bézout resultant is a
+//!    degree-8 polynomial `c t⁴(t² + 1)(t² − τ²)`: every root is kept and classified (home,
+//!    cyclic points, the mirror pair ±τ). [`stage1_linear`] is a closed-form cross-check.
+//!    Three poses are not enough (the paper's claim is wrong: the angles then form a curve).
+//! 2. **Stage 2** ([`stage2`]): `X = v_jᵀ(I − v_k v_kᵀ) u_j`, `Y = (v_j × v_k)·u_j` with
+//!    `u_j = |b_j| a_j`: linear in u_j, variable projection over the 7 direction parameters by
+//!    Levenberg–Marquardt from the nominal; |b_j| from the home equation (two roots).
+//! 3. **Stage 3** ([`refine`]): maximum likelihood over every raw length, unknowns the 27
+//!    coordinates and one angle per pose, analytic Jacobian ([`LengthModel::jacobian`]);
+//!    covariance `σ²(JᵀJ)⁻¹` ([`covariance_std`]), which at the truth is the Cramér–Rao bound.
+//! 4. **Ranking** ([`calibrate`]): every branch (stage-1 candidate per pair) goes through stages
+//!    2–3, plus a start from the nominal; the exact symmetries — the mirror `z → −z` and the
+//!    per-leg radial duals ([`radial_dual`]) — are added; candidates are ranked by residual
+//!    (ties within the noise) and then by distance to the nominal.
+//!
+//! ## Example
+//!
+//! ```
+//! use platform_model::{builtin, parse_protocol, simulate};
+//! use calib_solver::{calibrate, CalibrationOptions};
+//! let truth = builtin("nategh-agheli-2009-measured")?;
+//! let nominal = builtin("nategh-agheli-2009")?;
+//! let mut protocol = String::from("noise = { kind = \"uniform\", amplitude = 0.001 }\nseed = 7\n");
+//! for k in 2..=5 {
+//!     protocol += &format!("[[pair]]\nclamped = [1, {k}]\nangles = [-60, -25, 30, 65]\n");
+//! }
+//! let m = simulate(&truth, &parse_protocol(&protocol)?)?.measurements;
+//! let cal = calibrate(&nominal, &m, &CalibrationOptions::default())?;
+//! let best = cal.best();
+//! let truth_h = truth.in_home_frame()?;
+//! // the best candidate is the true robot to well under a millimetre at 1 µm noise …
+//! assert!((best.geometry.base[3] - truth_h.base[3]).norm() < 1.0);
+//! // … its residual is at the noise level, and the report says how sure it is
+//! assert!(best.rms < 0.001);
+//! let std = cal.std(0);
+//! assert!(std.rms_base() > 0.0 && std.rms_base() < 1.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! ## Dependencies
+//!
+//! - `bezoutian`: the Cayley–Bézout matrix, its determinant and all roots (stage 1).
+//! - `platform-model`: geometry, frames, measurements.
+//! - `nalgebra`: small dense linear algebra (SVDs of N×4 and 69×43 matrices).
+//! - `levenberg-marquardt`: the MINPACK-style trust-region LM of stages 2 and 3 (not hand-written).
+//! - `num-complex`: complex roots; `serde`: serialisable kinds; `thiserror`: [`SolveError`].
 #![deny(missing_docs)]
+
+mod calibrate;
 mod error;
+mod frames;
+mod model;
 mod stage1;
+mod stage2;
+mod stage3;
+
+pub use calibrate::{
+    BranchReport, Calibration, CalibrationOptions, Candidate, Origin, calibrate, fit_pose_angle,
+    point_errors, radial_dual,
+};
 pub use error::SolveError;
-pub use stage1::{PairSolution, PairStage1, RootKind, Stage1Options, Stage1Root, d_matrix, stage1_bezoutian, stage1_linear};
+pub use frames::{kabsch, to_user_frames};
+pub use model::LengthModel;
+pub use stage1::{
+    PairSolution, PairStage1, RootKind, Stage1Options, Stage1Root, d_matrix, stage1_bezoutian,
+    stage1_linear,
+};
+pub use stage2::{PairInvariants, Stage2Result, radial_roots, stage2};
+pub use stage3::{PointStd, Refinement, Stage3Options, Termination, covariance_std, refine};

@@ -1,0 +1,270 @@
+//! Stage 2: attachment points from the stage-1 invariants X, Y.
+//!
+//! With `v_j = b_j/|b_j|` and `u_j = |b_j| a_j`, for every pair (1,k) and free leg j
+//!
+//! ```text
+//! X_j^k = v_jᵀ (I − v_k v_kᵀ) u_j,      Y_j^k = v_jᵀ [v_k]× u_j = (v_j × v_k)·u_j,
+//! ```
+//!
+//! linear in u_j for fixed directions. Variable projection: for given directions, every u_j is the
+//! least-squares solution of its own ≥ 4 equations, and Levenberg–Marquardt minimises what remains
+//! over the 7 direction parameters (v₂ = e_x; v₃ = (cos α, sin α, 0); v₄..v₆ by azimuth and
+//! elevation), started from the nominal geometry. Then `r_j = |b_j|` solves the home equation
+//! `|u_j/r − r v_j|² = L₀ⱼ²`, i.e. `r⁴ − (L₀ⱼ² + 2 u_j·v_j) r² + |u_j|² = 0`: two roots in r², both
+//! kept. Their product is |u_j|², so the second root swaps |a_j| and |b_j|; see
+//! [`crate::radial_dual`] for why both fit all the data exactly.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::storage::Owned;
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, U7, Vector3};
+use platform_model::HomeGeometry;
+
+use crate::stage1::PairSolution;
+
+/// One pair's stage-1 invariants, as stage 2 consumes them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairInvariants {
+    /// The second clamped leg k (0-based); the first is leg 1.
+    pub k: usize,
+    /// Free legs (0-based), in the order of `x` and `y`.
+    pub free: [usize; 4],
+    /// X_j^k.
+    pub x: [f64; 4],
+    /// Y_j^k.
+    pub y: [f64; 4],
+}
+
+impl PairInvariants {
+    /// From a stage-1 solution of pair (1, k).
+    pub fn new(k: usize, free: [usize; 4], s: &PairSolution) -> Self {
+        PairInvariants { k, free, x: s.x, y: s.y }
+    }
+}
+
+/// The stage-2 result for one choice of stage-1 branches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage2Result {
+    /// Directions v_j (index 0 unused, zero).
+    pub directions: [Vector3<f64>; 6],
+    /// u_j = |b_j| a_j (index 0 unused).
+    pub u: [Vector3<f64>; 6],
+    /// RMS of the remaining residual of the X, Y equations (mm²).
+    pub rms: f64,
+    /// Singular values of the Jacobian with respect to the 7 direction parameters, descending.
+    pub singular_values: [f64; 7],
+    /// Whether that Jacobian is rank-deficient (ratio below 1e-7): stage 2 is under-constrained,
+    /// as happens with coplanar platform joints.
+    pub rank_deficient: bool,
+    /// For each leg 2..6 the two roots r = |b_j| of the home equation (index 0 unused); `None` if
+    /// they are not real and positive.
+    pub radii: [Option<[f64; 2]>; 6],
+}
+
+fn dir_from_params(p: &[f64]) -> [Vector3<f64>; 6] {
+    let mut v = [Vector3::zeros(); 6];
+    v[1] = Vector3::x();
+    v[2] = Vector3::new(p[0].cos(), p[0].sin(), 0.0);
+    for (n, j) in (3..6).enumerate() {
+        let (az, el) = (p[1 + 2 * n], p[2 + 2 * n]);
+        v[j] = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+    }
+    v
+}
+
+fn params_from_dirs(v: &[Vector3<f64>; 6]) -> [f64; 7] {
+    let mut p = [0.0; 7];
+    p[0] = v[2].y.atan2(v[2].x);
+    for (n, j) in (3..6).enumerate() {
+        p[1 + 2 * n] = v[j].y.atan2(v[j].x);
+        p[2 + 2 * n] = v[j].z.clamp(-1.0, 1.0).asin();
+    }
+    p
+}
+
+struct System<'a> {
+    pairs: &'a [PairInvariants],
+}
+
+impl System<'_> {
+    fn rows(&self, v: &[Vector3<f64>; 6], j: usize) -> (Vec<Vector3<f64>>, Vec<f64>) {
+        let mut rows = Vec::new();
+        let mut rhs = Vec::new();
+        for p in self.pairs {
+            if let Some(c) = p.free.iter().position(|&f| f == j) {
+                let vk = v[p.k];
+                rows.push((Matrix3::identity() - vk * vk.transpose()) * v[j]);
+                rhs.push(p.x[c]);
+                rows.push(v[j].cross(&vk));
+                rhs.push(p.y[c]);
+            }
+        }
+        (rows, rhs)
+    }
+
+    fn solve_u(rows: &[Vector3<f64>], rhs: &[f64]) -> Vector3<f64> {
+        let mut ata = Matrix3::zeros();
+        let mut atb = Vector3::zeros();
+        for (r, y) in rows.iter().zip(rhs) {
+            ata += r * r.transpose();
+            atb += r * *y;
+        }
+        // pseudo-inverse through the symmetric eigen-decomposition (robust when rank-deficient)
+        let e = ata.symmetric_eigen();
+        let smax = e.eigenvalues.amax();
+        let mut u = Vector3::zeros();
+        for i in 0..3 {
+            let l = e.eigenvalues[i];
+            if l > 1e-12 * smax {
+                let q = e.eigenvectors.column(i);
+                u += q * (q.dot(&atb) / l);
+            }
+        }
+        u
+    }
+
+    fn residuals(&self, p: &[f64]) -> (DVector<f64>, [Vector3<f64>; 6]) {
+        let v = dir_from_params(p);
+        let mut out = Vec::new();
+        let mut us = [Vector3::zeros(); 6];
+        for j in 1..6 {
+            let (rows, rhs) = self.rows(&v, j);
+            if rows.is_empty() {
+                continue;
+            }
+            let u = Self::solve_u(&rows, &rhs);
+            us[j] = u;
+            for (r, y) in rows.iter().zip(&rhs) {
+                out.push(y - r.dot(&u));
+            }
+        }
+        (DVector::from_vec(out), us)
+    }
+
+    fn jacobian(&self, p: &[f64]) -> DMatrix<f64> {
+        let base = self.residuals(p).0;
+        let mut jac = DMatrix::zeros(base.len(), 7);
+        for c in 0..7 {
+            // central differences, step 1e-7 rad: truncation ~1e-14·|r'''|, rounding ~1e-16·|r|/1e-7
+            let h = 1e-7;
+            let mut pp = p.to_vec();
+            let mut pm = p.to_vec();
+            pp[c] += h;
+            pm[c] -= h;
+            let d = (self.residuals(&pp).0 - self.residuals(&pm).0) / (2.0 * h);
+            jac.set_column(c, &d);
+        }
+        jac
+    }
+}
+
+struct Problem<'a> {
+    sys: System<'a>,
+    p: nalgebra::SVector<f64, 7>,
+}
+
+impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, U7>;
+    type ParameterStorage = Owned<f64, U7>;
+    fn set_params(&mut self, x: &nalgebra::SVector<f64, 7>) {
+        self.p = *x;
+    }
+    fn params(&self) -> nalgebra::SVector<f64, 7> {
+        self.p
+    }
+    fn residuals(&self) -> Option<DVector<f64>> {
+        let r = self.sys.residuals(self.p.as_slice()).0;
+        r.iter().all(|x| x.is_finite()).then_some(r)
+    }
+    fn jacobian(&self) -> Option<nalgebra::OMatrix<f64, Dyn, U7>> {
+        let j = self.sys.jacobian(self.p.as_slice());
+        let j = nalgebra::OMatrix::<f64, Dyn, U7>::from_fn(j.nrows(), |r, c| j[(r, c)]);
+        j.iter().all(|x| x.is_finite()).then_some(j)
+    }
+}
+
+/// The two roots r > 0 of `r⁴ − (L² + 2 u·v) r² + |u|² = 0`, larger first.
+pub fn radial_roots(u: &Vector3<f64>, v: &Vector3<f64>, home_length: f64) -> Option<[f64; 2]> {
+    let beta = home_length * home_length + 2.0 * u.dot(v);
+    let gamma = u.norm_squared();
+    let mut disc = beta * beta - 4.0 * gamma;
+    if disc < 0.0 {
+        // a double root (|a| = |b|) blurred by noise: accept a tiny negative discriminant
+        if disc > -1e-9 * beta * beta {
+            disc = 0.0;
+        } else {
+            return None;
+        }
+    }
+    let s1 = 0.5 * (beta + disc.sqrt());
+    if s1 <= 0.0 {
+        return None;
+    }
+    let s2 = gamma / s1; // product of the roots, without cancellation
+    if s2 <= 0.0 {
+        return None;
+    }
+    Some([s1.sqrt(), s2.sqrt()])
+}
+
+/// Stage 2 from the nominal directions.
+///
+/// `home` are the measured home lengths; `pairs` one invariant set per pair (1,k).
+pub fn stage2(pairs: &[PairInvariants], nominal: &HomeGeometry, home: &[f64; 6]) -> Stage2Result {
+    let nominal_dirs: [Vector3<f64>; 6] = std::array::from_fn(|j| {
+        let b = nominal.platform[j];
+        if j == 0 || b.norm() == 0.0 { Vector3::zeros() } else { b / b.norm() }
+    });
+    let start = params_from_dirs(&nominal_dirs);
+    let problem = Problem { sys: System { pairs }, p: nalgebra::SVector::<f64, 7>::from(start) };
+    let (problem, _report) = LevenbergMarquardt::new().minimize(problem);
+    let p = problem.p;
+    let (r, u) = problem.sys.residuals(p.as_slice());
+    let jac = problem.sys.jacobian(p.as_slice());
+    let sv = jac.singular_values();
+    let mut svs: Vec<f64> = sv.iter().cloned().collect();
+    svs.sort_by(|a, b| b.total_cmp(a));
+    svs.resize(7, 0.0);
+    let singular_values: [f64; 7] = std::array::from_fn(|i| svs[i]);
+    let rank_deficient = singular_values[6] <= 1e-7 * singular_values[0];
+    let directions = dir_from_params(p.as_slice());
+    let radii = std::array::from_fn(|j| {
+        if j == 0 { None } else { radial_roots(&u[j], &directions[j], home[j]) }
+    });
+    Stage2Result {
+        directions,
+        u,
+        rms: (r.norm_squared() / r.len().max(1) as f64).sqrt(),
+        singular_values,
+        rank_deficient,
+        radii,
+    }
+}
+
+impl Stage2Result {
+    /// The geometry for a choice of radial root per leg (`choice[j]` = 0 or 1; index 0 ignored);
+    /// a₁ is taken from `fill` (it is not identified). `None` if a chosen root does not exist.
+    pub fn geometry(&self, choice: [usize; 6], fill: &HomeGeometry) -> Option<HomeGeometry> {
+        let mut g = HomeGeometry { base: fill.base, platform: [Vector3::zeros(); 6] };
+        for j in 1..6 {
+            let r = self.radii[j]?[choice[j]];
+            g.platform[j] = self.directions[j] * r;
+            g.base[j] = self.u[j] / r;
+        }
+        g.platform[1].y = 0.0;
+        g.platform[1].z = 0.0;
+        g.platform[2].z = 0.0;
+        Some(g)
+    }
+
+    /// The root per leg closest to the nominal |b_j|.
+    pub fn nearest_choice(&self, nominal: &HomeGeometry) -> [usize; 6] {
+        std::array::from_fn(|j| match (j, self.radii[j]) {
+            (0, _) | (_, None) => 0,
+            (_, Some([r0, r1])) => {
+                let n = nominal.platform[j].norm();
+                if (r0 - n).abs() <= (r1 - n).abs() { 0 } else { 1 }
+            }
+        })
+    }
+}
