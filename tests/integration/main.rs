@@ -1,1 +1,4 @@
+//! The single integration-test binary of the workspace: one module per area.
 
+mod model;
+mod solver;

@@ -1,5 +1,5 @@
 //! Criterion benches of the bezoutian crate.
-use bezoutian::{cayley_bezout_matrix, univariate_roots, RootMethod, RootOptions, UniPoly};
+use bezoutian::{cayley_bezout_matrix, solve_system, univariate_roots, MultiPoly, RootMethod, RootOptions, SolveOptions, UniPoly};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 
@@ -50,5 +50,39 @@ fn bench_stage1(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_univariate, bench_stage1);
+/// Dense random-looking quadric in `n` variables (deterministic coefficients).
+fn quadric(n: usize, seed: u64) -> MultiPoly<f64> {
+    let mut s = seed;
+    let mut next = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut terms = Vec::new();
+    for i in 0..n {
+        for j in i..n {
+            let mut e = vec![0; n];
+            e[i] += 1;
+            e[j] += 1;
+            terms.push((e, next()));
+        }
+        let mut e = vec![0; n];
+        e[i] = 1;
+        terms.push((e, next()));
+    }
+    terms.push((vec![0; n], next()));
+    MultiPoly::from_terms(n, terms).unwrap()
+}
+
+fn bench_systems(c: &mut Criterion) {
+    let opts = SolveOptions::default();
+    for n in [3usize, 4] {
+        let sys: Vec<MultiPoly<f64>> = (0..n).map(|k| quadric(n, 17 + k as u64)).collect();
+        let roots = solve_system(&sys, &opts).unwrap();
+        let total: usize = roots.iter().map(|r| r.multiplicity).sum();
+        assert_eq!(total, 1 << n, "Bezout bound for {n} quadrics");
+        c.bench_function(&format!("solve_{n}_quadrics_{n}_vars"), |b| b.iter(|| solve_system(black_box(&sys), &opts).unwrap()));
+    }
+}
+
+criterion_group!(benches, bench_univariate, bench_stage1, bench_systems);
 criterion_main!(benches);

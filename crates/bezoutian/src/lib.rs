@@ -1,16 +1,98 @@
-//! Placeholder header, replaced below.
+//! # bezoutian — polynomial elimination by Bézoutians and Dixon matrices
+//!
+//! ## The maths
+//!
+//! **Bézoutian.** For `f, g` polynomials in `y` of degree `≤ n` whose coefficients are
+//! polynomials in a *hidden* variable `x`, the Cayley quotient
+//! `(f(y) g(z) - f(z) g(y)) / (y - z) = Σ_{i,j<n} B_ij(x) y^i z^j`
+//! defines the symmetric `n x n` Bézout matrix `B(x)` ([`cayley_bezout_matrix`]). At a
+//! common root `(x₀, y₀)` the numerator vanishes for every `z`, so
+//! `(1, y₀, …, y₀^{n-1}) B(x₀) = 0`: `det B(x)` is (up to sign and a constant) the
+//! resultant `Res_y(f, g)` — the same polynomial as the Sylvester determinant
+//! ([`sylvester_matrix`]) in a matrix half the size — and the kernel of `B(x₀)` gives `y₀`.
+//!
+//! **Dixon matrix.** For `n + 1` polynomials `f_0..f_n` in `x_1..x_n` (and parameters),
+//! let row `k` of the `(n+1) x (n+1)` cancellation matrix be the `f_i` with
+//! `x_1..x_k` replaced by new variables `α_1..α_k`. Its determinant vanishes when
+//! `x = α`, so `δ(x, α) = det / Π (x_k - α_k)` is a polynomial, the Dixon polynomial
+//! (computed here by divided differences, never by division). Writing
+//! `δ = X(x)ᵀ D A(α)` with monomial vectors `X, A` gives the Dixon matrix `D`
+//! ([`dixon_matrix`]); at a common root `p`, `X(p)ᵀ D = 0` and `D A(p) = 0`. For one
+//! eliminated variable `D` is the Bézout matrix. `D` is usually rectangular or
+//! rank-deficient; Kapur, Saxena and Yang showed that when the row of the monomial `1`
+//! is linearly independent of the others, the determinant of any maximal-rank square
+//! submatrix is a multiple of the resultant (the *projection operator*)
+//! ([`dixon_resultant_exact`], [`dixon_resultant_numeric`]).
+//!
+//! **Hidden variable.** To solve `n` equations in `n` unknowns, treat one unknown (here a
+//! random linear form: a random orthogonal change of variables first, which makes every
+//! projection generic) as a parameter: the system becomes `n` polynomials in `n - 1`
+//! eliminated variables, and the Dixon minor `M(x) = Σ_k M_k x^k` is a square matrix
+//! polynomial that is singular exactly at the hidden coordinates of the solutions.
+//!
+//! **Linearization.** `M(x) v = 0` is the generalized eigenproblem of the block companion
+//! pencil `A - x B`, `A = [[0, I, …], …, [-M_0, …, -M_{d-1}]]`, `B = diag(I, …, I, M_d)`,
+//! solved by QZ ([`faer`]'s `generalized_eigen`); eigenvalues with `β ≈ 0` are the roots at
+//! infinity and are dropped. The other coordinates follow by substituting each eigenvalue
+//! and solving the smaller system recursively, then Newton polishing on the original
+//! equations ([`solve_system`]).
+//!
+//! If the resultant vanishes identically (a common factor, a curve of solutions) there is
+//! no finite list of roots; this is reported as
+//! [`BezoutianError::IdenticallyVanishingResultant`], never as made-up roots.
+//!
+//! ## Example
+//!
+//! ```
+//! use bezoutian::{cayley_bezout_matrix, univariate_roots, RootOptions, UniPoly};
+//! // f = y^2 + x^2 - 2, g = y - x (coefficients in x, ascending powers of y)
+//! let f = [UniPoly::new(vec![-2.0, 0.0, 1.0]), UniPoly::zero(), UniPoly::constant(1.0)];
+//! let g = [UniPoly::new(vec![0.0, -1.0]), UniPoly::constant(1.0)];
+//! let b = cayley_bezout_matrix(&f, &g);
+//! let r = b.det(); // ± (2 x^2 - 2)
+//! let roots = univariate_roots(&r, &RootOptions::default()).unwrap();
+//! let xs: Vec<f64> = roots.iter().map(|r| r.value.re).collect();
+//! assert!((xs[0] + 1.0).abs() < 1e-14 && (xs[1] - 1.0).abs() < 1e-14);
+//! // back-substitution: (1, y) B(x) = 0 at the root x = 1, y = 1
+//! let m = b.eval(&1.0); // row-major 2x2
+//! assert!((m[0] + m[2]).abs() < 1e-14 && (m[1] + m[3]).abs() < 1e-14);
+//! ```
+//!
+//! ## Dependencies and why
+//!
+//! - `faer`: eigenvalues of companion matrices, QZ for the linearized pencil,
+//!   column-pivoted QR for the numerical rank of Dixon matrices.
+//! - `num-complex`: complex roots and coordinates (`Complex64`, also faer's complex type).
+//! - `num-rational`, `num-bigint`: exact `BigRational` coefficients (exact resultants,
+//!   exact parsing of decimals).
+//! - `num-traits`: `Zero`/`One` for the coefficient trait.
+//! - `thiserror`: the typed [`BezoutianError`].
+//!
+//! ## Tolerances
+//!
+//! Every numerical decision has a stated relative tolerance with its reason, see the
+//! fields of [`RootOptions`] and [`SolveOptions`] and the docs of
+//! [`PolyMatrix::<f64>::det`] and [`dixon_resultant_numeric`].
 #![deny(missing_docs)]
 
 mod coeff;
+mod dixon;
 mod error;
 mod matrix;
+mod multi;
+mod parse;
 mod resultant;
 mod roots;
+mod solve;
 mod uni;
 
 pub use coeff::{rational_from_f64, Coeff};
+pub use dixon::{dixon_matrix, dixon_resultant_exact, dixon_resultant_numeric, DixonMatrix, DixonResultant};
 pub use error::BezoutianError;
 pub use matrix::PolyMatrix;
+pub use multi::MultiPoly;
+pub use parse::parse_system;
 pub use resultant::{cayley_bezout_matrix, sylvester_matrix};
 pub use roots::{companion_eigenvalues, complex_roots, univariate_roots, Root, RootMethod, RootOptions};
+pub use solve::{solve_system, SolveOptions, SystemRoot};
 pub use uni::UniPoly;

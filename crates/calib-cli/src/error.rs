@@ -86,7 +86,10 @@ impl CliError {
 
     /// An input error for `path`.
     pub fn input(path: impl Into<String>, source: ModelError) -> Self {
-        CliError::Input { path: path.into(), source }
+        CliError::Input {
+            path: path.into(),
+            source,
+        }
     }
 }
 
@@ -108,7 +111,13 @@ mod tests {
             "measurements.toml: key `pair[1].poses[2][3]`: length must be positive, got -3 mm"
         );
         assert_eq!(e.exit_code(), 2);
-        let io = CliError::input("r.toml", ModelError::Io { path: "r.toml".into(), message: "gone".into() });
+        let io = CliError::input(
+            "r.toml",
+            ModelError::Io {
+                path: "r.toml".into(),
+                message: "gone".into(),
+            },
+        );
         assert_eq!(io.to_string(), "cannot read r.toml: gone");
         assert_eq!(CliError::NoSolution { reason: "x".into() }.exit_code(), 1);
     }

@@ -43,7 +43,13 @@ impl std::fmt::Display for RobotSpec {
 pub fn read_text(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| {
         let shown = path.display().to_string();
-        CliError::input(&shown, ModelError::Io { path: shown.clone(), message: e.to_string() })
+        CliError::input(
+            &shown,
+            ModelError::Io {
+                path: shown.clone(),
+                message: e.to_string(),
+            },
+        )
     })
 }
 
@@ -53,7 +59,10 @@ pub fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
 }
 
 /// Reads and validates a measurement file.
-pub fn load_measurements(path: &Path, checks: &MeasurementChecks) -> Result<Measurements, CliError> {
+pub fn load_measurements(
+    path: &Path,
+    checks: &MeasurementChecks,
+) -> Result<Measurements, CliError> {
     parse_measurements_with(&read_text(path)?, checks)
         .map_err(|e| CliError::input(path.display().to_string(), e))
 }

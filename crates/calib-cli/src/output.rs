@@ -48,11 +48,17 @@ fn parent_dir(path: &Path) -> &Path {
 /// Writes `contents` to `path` atomically: the target is either untouched or holds all of
 /// `contents`. An existing target keeps its permissions; a new one is created `rw-r--r--` on Unix.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
-    let err = |source| CliError::Write { path: path.display().to_string(), source };
+    let err = |source| CliError::Write {
+        path: path.display().to_string(),
+        source,
+    };
     let dir = parent_dir(path);
     if !dir.is_dir() {
         let missing = format!("directory {} does not exist", dir.display());
-        return Err(err(std::io::Error::new(std::io::ErrorKind::NotFound, missing)));
+        return Err(err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            missing,
+        )));
     }
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
     tmp.write_all(contents).map_err(err)?;

@@ -63,7 +63,11 @@ fn dot(a: V, b: V) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 fn cross(a: V, b: V) -> V {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 fn norm(a: V) -> f64 {
     dot(a, a).sqrt()
@@ -74,7 +78,10 @@ fn unit(a: V) -> V {
 /// Rodrigues: `w` turned by `theta` about the unit vector `v`, right-hand rule.
 fn rotate(v: V, theta: f64, w: V) -> V {
     let (sn, cs) = theta.sin_cos();
-    add(add(scale(w, cs), scale(cross(v, w), sn)), scale(v, dot(v, w) * (1.0 - cs)))
+    add(
+        add(scale(w, cs), scale(cross(v, w), sn)),
+        scale(v, dot(v, w) * (1.0 - cs)),
+    )
 }
 /// Rows times a vector.
 fn mat_vec(m: [V; 3], x: V) -> V {
@@ -116,24 +123,52 @@ impl Robot {
         let base = std::array::from_fn(|i| {
             let half = if i % 2 == 1 { 10.0 } else { -10.0 };
             let ang = (120.0 * (i / 2) as f64 + half + rng.random_range(-5.0..5.0)).to_radians();
-            [rb * ang.cos(), rb * ang.sin(), rng.random_range(-20.0..20.0)]
+            [
+                rb * ang.cos(),
+                rb * ang.sin(),
+                rng.random_range(-20.0..20.0),
+            ]
         });
         let platform = std::array::from_fn(|i| {
             let half = if i % 2 == 1 { -15.0 } else { 15.0 };
-            let ang = (120.0 * i.div_ceil(2) as f64 - 60.0 + half + rng.random_range(-5.0..5.0)).to_radians();
-            [rp * ang.cos(), rp * ang.sin(), rng.random_range(-20.0..20.0)]
+            let ang = (120.0 * i.div_ceil(2) as f64 - 60.0 + half + rng.random_range(-5.0..5.0))
+                .to_radians();
+            [
+                rp * ang.cos(),
+                rp * ang.sin(),
+                rng.random_range(-20.0..20.0),
+            ]
         });
         // a home rotation well away from the identity, about a random axis
-        let axis = unit([rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.3..1.0)]);
+        let axis = unit([
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(0.3..1.0),
+        ]);
         let angle = rng.random_range(0.1..0.4);
-        let cols = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].map(|e| rotate(axis, angle, e));
+        let cols =
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].map(|e| rotate(axis, angle, e));
         let rotation = std::array::from_fn(|r| [cols[0][r], cols[1][r], cols[2][r]]);
-        let position = [rng.random_range(-30.0..30.0), rng.random_range(-30.0..30.0), rng.random_range(450.0..650.0)];
-        Robot { base, platform, rotation, position }
+        let position = [
+            rng.random_range(-30.0..30.0),
+            rng.random_range(-30.0..30.0),
+            rng.random_range(450.0..650.0),
+        ];
+        Robot {
+            base,
+            platform,
+            rotation,
+            position,
+        }
     }
 
     fn toml(&self) -> String {
-        let pts = |v: &[V]| v.iter().map(|p| format!("[{:?}, {:?}, {:?}]", p[0], p[1], p[2])).collect::<Vec<_>>().join(", ");
+        let pts = |v: &[V]| {
+            v.iter()
+                .map(|p| format!("[{:?}, {:?}, {:?}]", p[0], p[1], p[2]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         format!(
             "name = \"random\"\nunits = \"mm\"\nbase = [{}]\nplatform = [{}]\n\n[home]\nposition = {}\nrotation = [{}]\n",
             pts(&self.base),
@@ -151,7 +186,10 @@ fn angles_for_length(r: &Robot, p: usize, k: usize, leg: usize, length: f64) -> 
     let n = 7200;
     let mut roots = Vec::new();
     for i in 0..n {
-        let (mut lo, mut hi) = (-PI + 2.0 * PI * i as f64 / n as f64, -PI + 2.0 * PI * (i + 1) as f64 / n as f64);
+        let (mut lo, mut hi) = (
+            -PI + 2.0 * PI * i as f64 / n as f64,
+            -PI + 2.0 * PI * (i + 1) as f64 / n as f64,
+        );
         if f(lo) == 0.0 {
             roots.push(lo);
             continue;
@@ -173,13 +211,23 @@ fn angles_for_length(r: &Robot, p: usize, k: usize, leg: usize, length: f64) -> 
 }
 
 fn fmt_list(v: &[f64]) -> String {
-    format!("[{}]", v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", "))
+    format!(
+        "[{}]",
+        v.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 /// An angle whose magnitude is in 8°..50°, in radians, of random sign.
 fn random_angle(rng: &mut StdRng) -> f64 {
     let a: f64 = rng.random_range(8.0..50.0);
-    if rng.random_bool(0.5) { a.to_radians() } else { -a.to_radians() }
+    if rng.random_bool(0.5) {
+        a.to_radians()
+    } else {
+        -a.to_radians()
+    }
 }
 
 /// What the test expects of one `[[pair]]` block of the output.
@@ -190,7 +238,11 @@ struct ExpectedPair {
 }
 
 fn as_f64s(v: &toml::Value) -> Vec<f64> {
-    v.as_array().expect("an array").iter().map(|x| x.as_float().expect("a float")).collect()
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_float().expect("a float"))
+        .collect()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -203,7 +255,10 @@ fn robots_lists_every_builtin_as_text_and_json() {
     let text = stdout(&o);
     assert_eq!(text.lines().count(), platform_model::BUILTINS.len());
     for b in platform_model::BUILTINS {
-        let line = text.lines().find(|l| l.starts_with(&format!("builtin:{} ", b.name))).expect("listed");
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("builtin:{} ", b.name)))
+            .expect("listed");
         assert!(line.ends_with(b.description), "{line}");
     }
     let o = gough_calib(&["robots", "--json"]);
@@ -220,7 +275,12 @@ fn robots_lists_every_builtin_as_text_and_json() {
 
 #[test]
 fn help_and_version_succeed_and_usage_errors_exit_2() {
-    for args in [&["--help"][..], &["--version"], &["simulate", "--help"], &["help", "simulate"]] {
+    for args in [
+        &["--help"][..],
+        &["--version"],
+        &["simulate", "--help"],
+        &["help", "simulate"],
+    ] {
         let o = gough_calib(args);
         assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
         assert!(!o.stdout.is_empty() && o.stderr.is_empty(), "{args:?}");
@@ -229,7 +289,10 @@ fn help_and_version_succeed_and_usage_errors_exit_2() {
     assert!(stdout(&gough_calib(&["--help"])).contains("simulate"));
     let err = assert_fails(&gough_calib(&["robots", "--frobnicate"]), 2);
     assert!(err.contains("--frobnicate"), "{err}");
-    let err = assert_fails(&gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009"]), 2);
+    let err = assert_fails(
+        &gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009"]),
+        2,
+    );
     assert!(err.contains("--protocol"), "{err}");
     let err = assert_fails(&gough_calib(&[]), 2);
     assert!(err.contains("command"), "{err}");
@@ -253,10 +316,22 @@ fn simulated_lengths_match_independent_kinematics() {
         for (p, k) in [(0, 1), (0, 2), (0, 3), (0, 4), (3, 1)] {
             let angles: Vec<f64> = (0..4).map(|_| random_angle(&mut rng)).collect();
             let deg: Vec<f64> = angles.iter().map(|a| a.to_degrees()).collect();
-            protocol += &format!("\n[[pair]]\nclamped = [{}, {}]\nangles = {}\n", p + 1, k + 1, fmt_list(&deg));
+            protocol += &format!(
+                "\n[[pair]]\nclamped = [{}, {}]\nangles = {}\n",
+                p + 1,
+                k + 1,
+                fmt_list(&deg)
+            );
             // the file holds degrees: the angle used is the one the degrees stand for
-            let rows = deg.iter().map(|d| robot.pair_lengths(p, k, d.to_radians())).collect();
-            expected.push(ExpectedPair { legs: [p + 1, k + 1], driven: None, rows });
+            let rows = deg
+                .iter()
+                .map(|d| robot.pair_lengths(p, k, d.to_radians()))
+                .collect();
+            expected.push(ExpectedPair {
+                legs: [p + 1, k + 1],
+                driven: None,
+                rows,
+            });
         }
         // driven legs: lengths commanded at known angles, with and without angle hints
         for (p, k, hinted) in [(0, 5, true), (0, 2, false)] {
@@ -269,8 +344,14 @@ fn simulated_lengths_match_independent_kinematics() {
                 let theta = random_angle(&mut rng);
                 let length = robot.pair_lengths(p, k, theta)[leg];
                 let roots = angles_for_length(&robot, p, k, leg, length);
-                assert_eq!(roots.len(), 2, "a sinusoid crosses a level between its extremes twice");
-                let far = roots.iter().all(|r| (r - theta).abs() < 1e-9 || (r - theta).abs() > 10f64.to_radians());
+                assert_eq!(
+                    roots.len(),
+                    2,
+                    "a sinusoid crosses a level between its extremes twice"
+                );
+                let far = roots
+                    .iter()
+                    .all(|r| (r - theta).abs() < 1e-9 || (r - theta).abs() > 10f64.to_radians());
                 if !far {
                     continue; // near an extremum the two angles are too close for a fair test
                 }
@@ -278,20 +359,33 @@ fn simulated_lengths_match_independent_kinematics() {
                     theta
                 } else {
                     // without hints, the angle of smaller magnitude is meant
-                    *roots.iter().min_by(|a, b| a.abs().total_cmp(&b.abs())).unwrap()
+                    *roots
+                        .iter()
+                        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+                        .unwrap()
                 };
                 lengths.push(length);
                 hints.push((theta + 2f64.to_radians()).to_degrees());
                 rows.push(robot.pair_lengths(p, k, chosen));
             }
-            protocol += &format!("\n[[pair]]\nclamped = [{}, {}]\ndriven = {}\nlengths = {}\n", p + 1, k + 1, leg + 1, fmt_list(&lengths));
+            protocol += &format!(
+                "\n[[pair]]\nclamped = [{}, {}]\ndriven = {}\nlengths = {}\n",
+                p + 1,
+                k + 1,
+                leg + 1,
+                fmt_list(&lengths)
+            );
             if hinted {
                 protocol += &format!("angles = {}\n", fmt_list(&hints));
             }
             for (row, l) in rows.iter().zip(&lengths) {
                 assert!((row[leg] - l).abs() < 1e-9, "test's own root finding");
             }
-            expected.push(ExpectedPair { legs: [p + 1, k + 1], driven: Some(leg + 1), rows });
+            expected.push(ExpectedPair {
+                legs: [p + 1, k + 1],
+                driven: Some(leg + 1),
+                rows,
+            });
         }
 
         let robot_path = dir.path().join(format!("robot-{case}.toml"));
@@ -299,34 +393,74 @@ fn simulated_lengths_match_independent_kinematics() {
         let out_path = dir.path().join(format!("measurements-{case}.toml"));
         fs::write(&robot_path, robot.toml()).unwrap();
         fs::write(&protocol_path, &protocol).unwrap();
-        let o = gough_calib(&["simulate", "--robot", s(&robot_path), "--protocol", s(&protocol_path), "-o", s(&out_path)]);
-        assert!(o.status.success(), "case {case}: {}\n{protocol}", stderr(&o));
+        let o = gough_calib(&[
+            "simulate",
+            "--robot",
+            s(&robot_path),
+            "--protocol",
+            s(&protocol_path),
+            "-o",
+            s(&out_path),
+        ]);
+        assert!(
+            o.status.success(),
+            "case {case}: {}\n{protocol}",
+            stderr(&o)
+        );
         assert!(stdout(&o).contains(s(&out_path)), "{}", stdout(&o));
 
         let text = fs::read_to_string(&out_path).unwrap();
-        assert!(text.contains(&format!("# robot: {}", s(&robot_path))), "{text}");
-        assert!(text.contains(&format!("# protocol: {}", s(&protocol_path))), "{text}");
-        assert!(text.contains(&format!("# seed: {}", if case % 2 == 0 { 7 } else { 0 })), "{text}");
+        assert!(
+            text.contains(&format!("# robot: {}", s(&robot_path))),
+            "{text}"
+        );
+        assert!(
+            text.contains(&format!("# protocol: {}", s(&protocol_path))),
+            "{text}"
+        );
+        assert!(
+            text.contains(&format!("# seed: {}", if case % 2 == 0 { 7 } else { 0 })),
+            "{text}"
+        );
         assert!(text.contains("# noise: "), "{text}");
         let file: toml::Value = toml::from_str(&text).expect("valid TOML");
         assert_eq!(file["units"].as_str(), Some("mm"));
         let file_home = as_f64s(&file["home"]);
         for j in 0..6 {
-            assert!((file_home[j] - home[j]).abs() < 1e-9, "case {case} home leg {}: {} vs {}", j + 1, file_home[j], home[j]);
+            assert!(
+                (file_home[j] - home[j]).abs() < 1e-9,
+                "case {case} home leg {}: {} vs {}",
+                j + 1,
+                file_home[j],
+                home[j]
+            );
         }
         let blocks = file["pair"].as_array().expect("[[pair]] blocks");
         assert_eq!(blocks.len(), expected.len());
         for (b, (block, want)) in blocks.iter().zip(&expected).enumerate() {
-            let legs: Vec<i64> = block["clamped"].as_array().unwrap().iter().map(|x| x.as_integer().unwrap()).collect();
+            let legs: Vec<i64> = block["clamped"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_integer().unwrap())
+                .collect();
             assert_eq!(legs, want.legs.map(|l| l as i64));
-            assert_eq!(block.get("driven").map(|d| d.as_integer().unwrap() as usize), want.driven);
+            assert_eq!(
+                block
+                    .get("driven")
+                    .map(|d| d.as_integer().unwrap() as usize),
+                want.driven
+            );
             let poses = block["poses"].as_array().unwrap();
             assert_eq!(poses.len(), want.rows.len());
             for (i, (row, exact)) in poses.iter().zip(&want.rows).enumerate() {
                 let row = as_f64s(row);
                 for j in 0..6 {
                     if want.legs.contains(&(j + 1)) {
-                        assert_eq!(row[j], file_home[j], "clamped legs repeat their home length");
+                        assert_eq!(
+                            row[j], file_home[j],
+                            "clamped legs repeat their home length"
+                        );
                     } else {
                         assert!(
                             (row[j] - exact[j]).abs() < 1e-9,
@@ -347,24 +481,54 @@ fn noise_is_bounded_seeded_and_reproducible() {
     let dir = tempfile::tempdir().unwrap();
     let protocol = fs::read_to_string(data_dir().join("good/protocol.toml")).unwrap();
     let variants = [
-        ("exact", protocol.replace("noise = { kind = \"uniform\", amplitude = 0.001 }", "noise = { kind = \"none\" }")),
+        (
+            "exact",
+            protocol.replace(
+                "noise = { kind = \"uniform\", amplitude = 0.001 }",
+                "noise = { kind = \"none\" }",
+            ),
+        ),
         ("a", protocol.clone()),
         ("b", protocol.clone()),
         ("seed2", protocol.replace("seed = 1", "seed = 2")),
     ];
     let mut files = Vec::new();
     for (name, text) in &variants {
-        assert!(name == &"a" || name == &"b" || text != &protocol, "replacement applied");
+        assert!(
+            name == &"a" || name == &"b" || text != &protocol,
+            "replacement applied"
+        );
         let p = dir.path().join(format!("{name}.protocol.toml"));
         let out = dir.path().join(format!("{name}.m.toml"));
         fs::write(&p, text).unwrap();
-        let o = gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009-measured", "--protocol", s(&p), "-o", s(&out)]);
+        let o = gough_calib(&[
+            "simulate",
+            "--robot",
+            "builtin:nategh-agheli-2009-measured",
+            "--protocol",
+            s(&p),
+            "-o",
+            s(&out),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         files.push(fs::read_to_string(&out).unwrap());
     }
-    let body = |t: &str| t.lines().filter(|l| !l.starts_with('#')).collect::<Vec<_>>().join("\n");
-    assert_eq!(body(&files[1]), body(&files[2]), "same seed, same measurements");
-    assert_ne!(body(&files[1]), body(&files[3]), "another seed, other noise");
+    let body = |t: &str| {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(
+        body(&files[1]),
+        body(&files[2]),
+        "same seed, same measurements"
+    );
+    assert_ne!(
+        body(&files[1]),
+        body(&files[3]),
+        "another seed, other noise"
+    );
     assert!(files[1].contains("# noise: uniform") && files[1].contains("# seed: 1"));
     let numbers = |t: &str| -> Vec<f64> {
         let v: toml::Value = toml::from_str(t).unwrap();
@@ -379,9 +543,16 @@ fn noise_is_bounded_seeded_and_reproducible() {
     let exact = numbers(&files[0]);
     let noisy = numbers(&files[1]);
     assert_eq!(exact.len(), 6 + 16 * 6);
-    let worst = exact.iter().zip(&noisy).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let worst = exact
+        .iter()
+        .zip(&noisy)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     // clamped entries repeat the noisy home length, so every entry is within one amplitude
-    assert!(worst <= 0.001 + 1e-12 && worst > 0.0005, "largest deviation {worst}");
+    assert!(
+        worst <= 0.001 + 1e-12 && worst > 0.0005,
+        "largest deviation {worst}"
+    );
 }
 
 #[test]
@@ -391,14 +562,40 @@ fn builtin_robots_are_accepted_by_simulate() {
         let out = dir.path().join(format!("{}.toml", b.name));
         let spec = format!("builtin:{}", b.name);
         let protocol = data_dir().join("good/protocol.toml");
-        let o = gough_calib(&["simulate", "--robot", &spec, "--protocol", s(&protocol), "-o", s(&out)]);
+        let o = gough_calib(&[
+            "simulate",
+            "--robot",
+            &spec,
+            "--protocol",
+            s(&protocol),
+            "-o",
+            s(&out),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
-        assert!(fs::read_to_string(&out).unwrap().contains(&format!("# robot: {spec}")));
+        assert!(
+            fs::read_to_string(&out)
+                .unwrap()
+                .contains(&format!("# robot: {spec}"))
+        );
     }
     let out = dir.path().join("x.toml");
     let protocol = data_dir().join("good/protocol.toml");
-    let err = assert_fails(&gough_calib(&["simulate", "--robot", "builtin:no-such", "--protocol", s(&protocol), "-o", s(&out)]), 2);
-    assert!(err.contains("builtin:no-such") && err.contains("nategh-agheli-2009"), "{err}");
+    let err = assert_fails(
+        &gough_calib(&[
+            "simulate",
+            "--robot",
+            "builtin:no-such",
+            "--protocol",
+            s(&protocol),
+            "-o",
+            s(&out),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("builtin:no-such") && err.contains("nategh-agheli-2009"),
+        "{err}"
+    );
     assert!(!out.exists());
 }
 
@@ -418,7 +615,8 @@ fn every_bad_input_in_the_corpus_fails_cleanly_with_its_message() {
     let data = data_dir();
     let bad = data.join("bad");
     let expected: std::collections::BTreeMap<String, CorpusEntry> =
-        toml::from_str(&fs::read_to_string(bad.join("expected.toml")).unwrap()).expect("expected.toml parses");
+        toml::from_str(&fs::read_to_string(bad.join("expected.toml")).unwrap())
+            .expect("expected.toml parses");
     // every corpus file is listed, and every entry has its file
     let mut on_disk: Vec<String> = fs::read_dir(&bad)
         .unwrap()
@@ -436,18 +634,38 @@ fn every_bad_input_in_the_corpus_fails_cleanly_with_its_message() {
         let before = fs::read(&path).unwrap();
         let out = dir.path().join(format!("{name}.out.toml"));
         let o = match entry.kind.as_str() {
-            "robot" => gough_calib(&["simulate", "--robot", s(&path), "--protocol", s(&good_protocol), "-o", s(&out)]),
+            "robot" => gough_calib(&[
+                "simulate",
+                "--robot",
+                s(&path),
+                "--protocol",
+                s(&good_protocol),
+                "-o",
+                s(&out),
+            ]),
             "protocol" => {
-                let robot = entry.robot.as_ref().map_or("builtin:nategh-agheli-2009-measured".to_string(), |r| {
-                    data.join(r).to_str().unwrap().to_string()
-                });
-                gough_calib(&["simulate", "--robot", &robot, "--protocol", s(&path), "-o", s(&out)])
+                let robot = entry
+                    .robot
+                    .as_ref()
+                    .map_or("builtin:nategh-agheli-2009-measured".to_string(), |r| {
+                        data.join(r).to_str().unwrap().to_string()
+                    });
+                gough_calib(&[
+                    "simulate",
+                    "--robot",
+                    &robot,
+                    "--protocol",
+                    s(&path),
+                    "-o",
+                    s(&out),
+                ])
             }
             "measurements" => {
                 // no command reads measurement files yet: check the parser's message directly
-                let err = platform_model::parse_measurements(&String::from_utf8(before.clone()).unwrap())
-                    .expect_err(name)
-                    .to_string();
+                let err =
+                    platform_model::parse_measurements(&String::from_utf8(before.clone()).unwrap())
+                        .expect_err(name)
+                        .to_string();
                 assert!(err.contains(&entry.fragment), "{name}: {err}");
                 continue;
             }
@@ -455,8 +673,15 @@ fn every_bad_input_in_the_corpus_fails_cleanly_with_its_message() {
         };
         ran += 1;
         let err = assert_fails(&o, entry.exit);
-        assert!(err.contains(&entry.fragment), "{name}: expected `{}` in: {err}", entry.fragment);
-        assert!(err.contains(name), "{name}: the message names the file: {err}");
+        assert!(
+            err.contains(&entry.fragment),
+            "{name}: expected `{}` in: {err}",
+            entry.fragment
+        );
+        assert!(
+            err.contains(name),
+            "{name}: the message names the file: {err}"
+        );
         assert!(!out.exists(), "{name}: output written on failure");
         assert_eq!(fs::read(&path).unwrap(), before, "{name}: input modified");
     }
@@ -469,13 +694,52 @@ fn missing_input_files_are_reported_by_name() {
     let out = dir.path().join("m.toml");
     let missing = dir.path().join("no-such-robot.toml");
     let protocol = data_dir().join("good/protocol.toml");
-    let err = assert_fails(&gough_calib(&["simulate", "--robot", s(&missing), "--protocol", s(&protocol), "-o", s(&out)]), 2);
-    assert!(err.contains(s(&missing)) && err.contains("cannot read"), "{err}");
+    let err = assert_fails(
+        &gough_calib(&[
+            "simulate",
+            "--robot",
+            s(&missing),
+            "--protocol",
+            s(&protocol),
+            "-o",
+            s(&out),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains(s(&missing)) && err.contains("cannot read"),
+        "{err}"
+    );
     let missing = dir.path().join("no-such-protocol.toml");
-    let err = assert_fails(&gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009", "--protocol", s(&missing), "-o", s(&out)]), 2);
-    assert!(err.contains(s(&missing)) && err.contains("cannot read"), "{err}");
+    let err = assert_fails(
+        &gough_calib(&[
+            "simulate",
+            "--robot",
+            "builtin:nategh-agheli-2009",
+            "--protocol",
+            s(&missing),
+            "-o",
+            s(&out),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains(s(&missing)) && err.contains("cannot read"),
+        "{err}"
+    );
     // a directory is not a file
-    let err = assert_fails(&gough_calib(&["simulate", "--robot", s(dir.path()), "--protocol", s(&protocol), "-o", s(&out)]), 2);
+    let err = assert_fails(
+        &gough_calib(&[
+            "simulate",
+            "--robot",
+            s(dir.path()),
+            "--protocol",
+            s(&protocol),
+            "-o",
+            s(&out),
+        ]),
+        2,
+    );
     assert!(err.contains(s(dir.path())), "{err}");
     assert!(!out.exists());
 }
@@ -486,15 +750,42 @@ fn a_failing_run_leaves_an_existing_output_untouched() {
     let out = dir.path().join("m.toml");
     fs::write(&out, "previous contents\n").unwrap();
     let bad = data_dir().join("bad/protocol-unreachable-length.toml");
-    assert_fails(&gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009", "--protocol", s(&bad), "-o", s(&out)]), 2);
+    assert_fails(
+        &gough_calib(&[
+            "simulate",
+            "--robot",
+            "builtin:nategh-agheli-2009",
+            "--protocol",
+            s(&bad),
+            "-o",
+            s(&out),
+        ]),
+        2,
+    );
     assert_eq!(fs::read_to_string(&out).unwrap(), "previous contents\n");
-    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    assert_eq!(
+        fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temporary file left behind"
+    );
     // and a successful one replaces it
     let good = data_dir().join("good/protocol.toml");
-    let o = gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009", "--protocol", s(&good), "-o", s(&out)]);
+    let o = gough_calib(&[
+        "simulate",
+        "--robot",
+        "builtin:nategh-agheli-2009",
+        "--protocol",
+        s(&good),
+        "-o",
+        s(&out),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(fs::read_to_string(&out).unwrap().contains("[[pair]]"));
-    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    assert_eq!(
+        fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temporary file left behind"
+    );
 }
 
 #[test]
@@ -509,7 +800,18 @@ fn output_onto_an_input_is_refused() {
     fs::create_dir(dir.path().join("sub")).unwrap();
     let sneaky = dir.path().join("sub/../robot.toml");
     for target in [protocol.clone(), sneaky] {
-        let err = assert_fails(&gough_calib(&["simulate", "--robot", s(&robot), "--protocol", s(&protocol), "-o", s(&target)]), 2);
+        let err = assert_fails(
+            &gough_calib(&[
+                "simulate",
+                "--robot",
+                s(&robot),
+                "--protocol",
+                s(&protocol),
+                "-o",
+                s(&target),
+            ]),
+            2,
+        );
         assert!(err.contains("would overwrite input"), "{err}");
     }
     assert_eq!(fs::read(&robot).unwrap(), robot_bytes);
@@ -521,8 +823,22 @@ fn output_into_a_missing_directory_is_an_error_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("no-such-dir/m.toml");
     let protocol = data_dir().join("good/protocol.toml");
-    let err = assert_fails(&gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009", "--protocol", s(&protocol), "-o", s(&out)]), 2);
-    assert!(err.contains("cannot write") && err.contains("no-such-dir"), "{err}");
+    let err = assert_fails(
+        &gough_calib(&[
+            "simulate",
+            "--robot",
+            "builtin:nategh-agheli-2009",
+            "--protocol",
+            s(&protocol),
+            "-o",
+            s(&out),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("cannot write") && err.contains("no-such-dir"),
+        "{err}"
+    );
     assert!(!dir.path().join("no-such-dir").exists());
 }
 
@@ -533,9 +849,20 @@ fn inputs_are_not_modified_by_a_successful_run() {
     let protocol = data_dir().join("good/protocol.toml");
     let before = (fs::read(&robot).unwrap(), fs::read(&protocol).unwrap());
     let out = dir.path().join("m.toml");
-    let o = gough_calib(&["simulate", "--robot", s(&robot), "--protocol", s(&protocol), "-o", s(&out)]);
+    let o = gough_calib(&[
+        "simulate",
+        "--robot",
+        s(&robot),
+        "--protocol",
+        s(&protocol),
+        "-o",
+        s(&out),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!((fs::read(&robot).unwrap(), fs::read(&protocol).unwrap()), before);
+    assert_eq!(
+        (fs::read(&robot).unwrap(), fs::read(&protocol).unwrap()),
+        before
+    );
     // the output is a valid measurement file for the robot it came from
     let m = platform_model::parse_measurements(&fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(m.pairs.len(), 4);

@@ -1,8 +1,8 @@
 //! The whole calibration: stage 1 per pair, every branch through stages 2 and 3, exact
 //! symmetries, ranking.
 
-use nalgebra::{DVector, Unit};
-use platform_model::{ClampedPair, Geometry, HomeGeometry, Measurements, rodrigues};
+use nalgebra::DVector;
+use platform_model::{ClampedPair, Geometry, HomeGeometry, Measurements};
 
 use crate::error::SolveError;
 use crate::model::LengthModel;
@@ -185,50 +185,75 @@ fn distances(g: &HomeGeometry, nominal: &HomeGeometry, identified: [bool; 6]) ->
     (ss.sqrt(), mx)
 }
 
-/// The angle (radians) of one pose that best fits its free lengths on a given geometry: a grid
-/// over the whole turn, then Newton steps on the least-squares cost.
+/// The angle (radians) of one pose that best fits its free lengths on a given geometry.
+///
+/// Each free leg's squared length is a sinusoid `K − 2(P cos θ − Q sin θ)` of the angle (see
+/// `platform_model::LegSinusoid`), so the least-squares cost is cheap to scan over the whole
+/// turn (a 1° grid, built by rotating (cos, sin) incrementally), then a few Newton steps polish
+/// the best grid point.
 pub fn fit_pose_angle(g: &HomeGeometry, pair: ClampedPair, lengths: &[f64; 6]) -> f64 {
     let c = g.platform[pair.first()];
     let e = g.platform[pair.second()] - c;
     if e.norm() == 0.0 {
         return 0.0;
     }
-    let axis = Unit::new_normalize(e);
-    let cost = |t: f64| {
-        let r = rodrigues(&axis, t);
-        pair.free_legs()
-            .iter()
-            .map(|&j| {
-                let d = (g.base[j] - (c + r * (g.platform[j] - c))).norm() - lengths[j];
-                d * d
-            })
-            .sum::<f64>()
+    let v = e / e.norm();
+    let free = pair.free_legs();
+    let sin: [[f64; 3]; 4] = std::array::from_fn(|n| {
+        let j = free[n];
+        let a = g.base[j] - c;
+        let b = g.platform[j] - c;
+        let (va, vb) = (v.dot(&a), v.dot(&b));
+        [a.norm_squared() + b.norm_squared() - 2.0 * va * vb, b.dot(&a) - va * vb, b.dot(&v.cross(&a))]
+    });
+    let target: [f64; 4] = std::array::from_fn(|n| lengths[free[n]]);
+    // cost and its first two derivatives in θ
+    let eval = |co: f64, si: f64| {
+        let mut f = 0.0;
+        let mut d1 = 0.0;
+        let mut d2 = 0.0;
+        for n in 0..4 {
+            let [k, p, q] = sin[n];
+            let l2 = (k - 2.0 * (p * co - q * si)).max(1e-300);
+            let l = l2.sqrt();
+            let dl2 = 2.0 * (p * si + q * co);
+            let ddl2 = 2.0 * (p * co - q * si);
+            let dl = dl2 / (2.0 * l);
+            let ddl = ddl2 / (2.0 * l) - dl2 * dl2 / (4.0 * l2 * l);
+            let r = l - target[n];
+            f += r * r;
+            d1 += 2.0 * r * dl;
+            d2 += 2.0 * (dl * dl + r * ddl);
+        }
+        (f, d1, d2)
     };
-    let n = 720;
-    let mut best = (f64::INFINITY, 0.0);
-    for i in 0..n {
-        let t = -std::f64::consts::PI + std::f64::consts::TAU * i as f64 / n as f64;
-        let v = cost(t);
-        if v < best.0 {
-            best = (v, t);
+    let steps = 360;
+    let (dc, ds) = (std::f64::consts::TAU / steps as f64).sin_cos();
+    let (mut co, mut si) = (-1.0f64, 0.0f64); // θ = −π
+    let mut best = (f64::INFINITY, 0usize);
+    for i in 0..steps {
+        let (f, _, _) = eval(co, si);
+        if f < best.0 {
+            best = (f, i);
         }
+        (co, si) = (co * ds - si * dc, si * ds + co * dc);
     }
-    let mut t = best.1;
-    let h = 1e-5;
-    for _ in 0..30 {
-        let (f0, fp, fm) = (cost(t), cost(t + h), cost(t - h));
-        let d1 = (fp - fm) / (2.0 * h);
-        let d2 = (fp - 2.0 * f0 + fm) / (h * h);
-        if d2 <= 0.0 {
+    let mut t = -std::f64::consts::PI + std::f64::consts::TAU * best.1 as f64 / steps as f64;
+    for _ in 0..20 {
+        let (f, d1, d2) = eval(t.cos(), t.sin());
+        let step = if d2 > 0.0 { d1 / d2 } else { d1.signum() * 1e-3 };
+        let step = step.clamp(-0.02, 0.02);
+        // only accept steps that do not increase the cost
+        let tn = t - step;
+        if eval(tn.cos(), tn.sin()).0 > f {
             break;
         }
-        let step = d1 / d2;
-        t -= step.clamp(-0.05, 0.05);
-        if step.abs() < 1e-13 {
+        t = tn;
+        if step.abs() < 1e-14 {
             break;
         }
     }
-    t
+    platform_model::wrap(t)
 }
 
 fn validate(m: &Measurements) -> Result<bool, SolveError> {
@@ -402,16 +427,35 @@ pub fn calibrate(
         .collect();
     starts.push(Start { origin: Origin::Nominal, params: model.pack(&nominal_h, &nominal_angles) });
 
-    // stage 3 from every start
+    // Stage 3 from every start. Starts that are the same up to an exact symmetry (a mirror pair
+    // of branches converges to mirror images) are refined once: their images come back below.
+    let radial_ok = algebraic;
+    let max_rms = match opts.sigma {
+        Some(s) => opts.max_rms_mm.max(10.0 * s),
+        None => opts.max_rms_mm,
+    };
+    let stage3_opts = Stage3Options { stall_above_rms: max_rms, ..opts.stage3 };
+    let mut canon_starts: Vec<HomeGeometry> = Vec::new();
     let mut refined: Vec<(Origin, Refinement)> = Vec::with_capacity(starts.len());
     for (si, s) in starts.into_iter().enumerate() {
-        let r = refine(&model, s.params, &opts.stage3);
+        let (g, _) = model.unpack(&s.params, &nominal_h);
+        let (cg, _, _) = canonical(&g, &nominal_h, identified, radial_ok);
+        if let Some(prev) = canon_starts.iter().position(|c| max_diff(c, &cg, identified) < opts.dedup_mm) {
+            if let (Some(&b), Some(&pb)) = (branch_starts.get(si), branch_starts.get(prev)) {
+                branches[b].refined_rms = branches[pb].refined_rms;
+            }
+            canon_starts.push(cg);
+            continue;
+        }
+        canon_starts.push(cg);
+        let r = refine(&model, s.params, &stage3_opts);
         if let Some(&b) = branch_starts.get(si) {
             branches[b].refined_rms = r.rms;
         }
         refined.push((s.origin, r));
     }
-    // distinct solutions
+    // distinct solutions, each in the canonical form of its symmetry class (mirror and radial
+    // variant nearest the nominal)
     let mut candidates: Vec<Candidate> = Vec::new();
     let mut solutions = Vec::new();
     for (origin, r) in refined {
@@ -419,55 +463,52 @@ pub fn calibrate(
             continue;
         }
         let (g, angles) = model.unpack(&r.params, &nominal_h);
-        let dup = candidates.iter().position(|c| max_diff(&c.geometry, &g, identified) < opts.dedup_mm);
-        match dup {
+        let (g, mirror, _) = canonical(&g, &nominal_h, identified, radial_ok);
+        let angles = if mirror { negate(&angles) } else { angles };
+        let params = model.pack(&g, &angles);
+        let c = make_candidate(&model, &nominal_h, g, angles, params, origin, r.termination);
+        match candidates.iter().position(|x| max_diff(&x.geometry, &c.geometry, identified) < opts.dedup_mm) {
             Some(i) => {
-                // keep the better fit of the two
-                if r.rms < candidates[i].rms {
-                    candidates[i] = make_candidate(&model, &nominal_h, g, angles, r.params, origin, r.termination);
+                if c.rms < candidates[i].rms {
+                    candidates[i] = c;
                 }
             }
             None => {
                 solutions.push(candidates.len());
-                candidates.push(make_candidate(&model, &nominal_h, g, angles, r.params, origin, r.termination));
+                candidates.push(c);
             }
         }
     }
     if candidates.is_empty() {
         return Err(SolveError::NoSolution { reason: "every refinement diverged (non-finite residuals)".into() });
     }
-    // exact symmetric images
+    // exact symmetric images: they fit every length exactly as well as their source, so they
+    // carry its residual (tested in `images_fit_exactly_as_well`)
     if opts.symmetric_images {
         let n_sol = candidates.len();
-        let radial_ok = algebraic;
+        let masks = if radial_ok { 32 } else { 1 };
         for of in 0..n_sol {
             let src = candidates[of].clone();
             for mirror in [false, true] {
-                let masks = if radial_ok { 32 } else { 1 };
                 for mask in 0..masks {
                     if !mirror && mask == 0 {
                         continue;
                     }
                     let radial: [bool; 6] = std::array::from_fn(|j| j > 0 && (mask >> (j - 1)) & 1 == 1);
-                    let mut g = radial_dual(&src.geometry, radial);
-                    let mut angles = src.angles.clone();
-                    if mirror {
-                        g = g.mirrored();
-                        angles = angles.iter().map(|a| a.iter().map(|t| -t).collect()).collect();
+                    let (g, angles) = image(&src.geometry, &src.angles, mirror, radial);
+                    if max_diff(&g, &src.geometry, identified) < opts.dedup_mm {
+                        continue; // a symmetric robot is its own image
                     }
-                    if candidates.iter().any(|c| max_diff(&c.geometry, &g, identified) < opts.dedup_mm) {
-                        continue;
-                    }
-                    let params = model.pack(&g, &angles);
-                    candidates.push(make_candidate(
-                        &model,
-                        &nominal_h,
-                        g,
+                    let (distance_to_nominal, max_point_distance) = distances(&g, &nominal_h, identified);
+                    candidates.push(Candidate {
+                        params: model.pack(&g, &angles),
+                        geometry: g,
                         angles,
-                        params,
-                        Origin::Image { of, mirror, radial },
-                        src.termination.clone(),
-                    ));
+                        distance_to_nominal,
+                        max_point_distance,
+                        origin: Origin::Image { of, mirror, radial },
+                        ..src.clone()
+                    });
                 }
             }
         }
@@ -511,10 +552,6 @@ pub fn calibrate(
             ((ssr / dof.max(1) as f64).sqrt(), true)
         }
     };
-    let max_rms = match opts.sigma {
-        Some(s) => opts.max_rms_mm.max(10.0 * s),
-        None => opts.max_rms_mm,
-    };
     if sorted[0].rms > max_rms {
         let mut reason = format!(
             "the best fit leaves an RMS residual of {:.4} mm (limit {max_rms} mm): the data are not those of this robot under the clamped-pair protocol, or the noise is far too large",
@@ -538,6 +575,51 @@ pub fn calibrate(
         dof,
         warnings,
     })
+}
+
+fn negate(angles: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    angles.iter().map(|a| a.iter().map(|t| -t).collect()).collect()
+}
+
+/// The image of a solution under the mirror `z → −z` (angles negated) and radial duals.
+pub fn image(
+    g: &HomeGeometry,
+    angles: &[Vec<f64>],
+    mirror: bool,
+    radial: [bool; 6],
+) -> (HomeGeometry, Vec<Vec<f64>>) {
+    let d = radial_dual(g, radial);
+    if mirror { (d.mirrored(), negate(angles)) } else { (d, angles.to_vec()) }
+}
+
+/// The member of a solution's symmetry class nearest the nominal: per leg the radial variant
+/// nearer the nominal, and the mirror choice with the smaller total distance.
+fn canonical(
+    g: &HomeGeometry,
+    nominal: &HomeGeometry,
+    identified: [bool; 6],
+    radial_ok: bool,
+) -> (HomeGeometry, bool, [bool; 6]) {
+    let mut best: Option<(f64, HomeGeometry, bool, [bool; 6])> = None;
+    for mirror in [false, true] {
+        let base = if mirror { g.mirrored() } else { *g };
+        let mut radial = [false; 6];
+        if radial_ok {
+            let dual = radial_dual(&base, [true; 6]);
+            for j in 1..6 {
+                let d0 = (base.base[j] - nominal.base[j]).norm_squared() + (base.platform[j] - nominal.platform[j]).norm_squared();
+                let d1 = (dual.base[j] - nominal.base[j]).norm_squared() + (dual.platform[j] - nominal.platform[j]).norm_squared();
+                radial[j] = d1 < d0;
+            }
+        }
+        let c = radial_dual(&base, radial);
+        let d = distances(&c, nominal, identified).0;
+        if best.as_ref().is_none_or(|b| d < b.0) {
+            best = Some((d, c, mirror, radial));
+        }
+    }
+    let (_, c, mirror, radial) = best.expect("two options were tried");
+    (c, mirror, radial)
 }
 
 fn max_diff(a: &HomeGeometry, b: &HomeGeometry, identified: [bool; 6]) -> f64 {

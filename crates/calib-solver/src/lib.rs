@@ -75,7 +75,7 @@ mod stage3;
 
 pub use calibrate::{
     BranchReport, Calibration, CalibrationOptions, Candidate, Origin, calibrate, fit_pose_angle,
-    point_errors, radial_dual,
+    image, point_errors, radial_dual,
 };
 pub use error::SolveError;
 pub use frames::{kabsch, to_user_frames};
@@ -85,4 +85,4 @@ pub use stage1::{
     stage1_linear,
 };
 pub use stage2::{PairInvariants, Stage2Result, radial_roots, stage2};
-pub use stage3::{PointStd, Refinement, Stage3Options, Termination, covariance_std, refine};
+pub use stage3::{PointStd, Refinement, Stage3Options, Termination, covariance_std, refine, refine_dense};

@@ -233,6 +233,12 @@ impl LengthModel {
         jac
     }
 
+    /// Residual rows of each pose (after the home rows), in parameter order of the angles.
+    pub fn pose_rows(&self) -> Vec<std::ops::Range<usize>> {
+        let h = self.identified_legs.iter().filter(|x| **x).count();
+        (0..self.poses.len()).map(|i| h + 4 * i..h + 4 * i + 4).collect()
+    }
+
     /// The pairs, in order.
     pub fn pairs(&self) -> &[ClampedPair] {
         &self.pairs

@@ -58,6 +58,8 @@ pub struct Stage2Result {
     /// For each leg 2..6 the two roots r = |b_j| of the home equation (index 0 unused); `None` if
     /// they are not real and positive.
     pub radii: [Option<[f64; 2]>; 6],
+    /// Residual evaluations used by Levenberg–Marquardt.
+    pub evaluations: usize,
 }
 
 fn dir_from_params(p: &[f64]) -> [Vector3<f64>; 6] {
@@ -101,37 +103,51 @@ impl System<'_> {
         (rows, rhs)
     }
 
-    fn solve_u(rows: &[Vector3<f64>], rhs: &[f64]) -> Vector3<f64> {
+    /// `(AᵀA)⁻¹` of one leg's rows: Cholesky, or a pseudo-inverse when rank-deficient.
+    fn normal_inverse(rows: &[Vector3<f64>]) -> Matrix3<f64> {
         let mut ata = Matrix3::zeros();
-        let mut atb = Vector3::zeros();
-        for (r, y) in rows.iter().zip(rhs) {
+        for r in rows {
             ata += r * r.transpose();
-            atb += r * *y;
         }
-        // pseudo-inverse through the symmetric eigen-decomposition (robust when rank-deficient)
+        let smax = ata.diagonal().amax();
+        if let Some(ch) = ata.cholesky() {
+            let l = ch.l();
+            let dmin = l.diagonal().iter().fold(f64::INFINITY, |m, v| m.min(v * v));
+            if dmin > 1e-12 * smax {
+                return ch.inverse();
+            }
+        }
         let e = ata.symmetric_eigen();
-        let smax = e.eigenvalues.amax();
-        let mut u = Vector3::zeros();
+        let mut inv = Matrix3::zeros();
         for i in 0..3 {
             let l = e.eigenvalues[i];
             if l > 1e-12 * smax {
                 let q = e.eigenvectors.column(i);
-                u += q * (q.dot(&atb) / l);
+                inv += q * q.transpose() / l;
             }
         }
-        u
+        inv
+    }
+
+    fn solve_u(rows: &[Vector3<f64>], rhs: &[f64], inv: &Matrix3<f64>) -> Vector3<f64> {
+        let mut atb = Vector3::zeros();
+        for (r, y) in rows.iter().zip(rhs) {
+            atb += r * *y;
+        }
+        inv * atb
     }
 
     fn residuals(&self, p: &[f64]) -> (DVector<f64>, [Vector3<f64>; 6]) {
         let v = dir_from_params(p);
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(8 * self.pairs.len());
         let mut us = [Vector3::zeros(); 6];
         for j in 1..6 {
             let (rows, rhs) = self.rows(&v, j);
             if rows.is_empty() {
                 continue;
             }
-            let u = Self::solve_u(&rows, &rhs);
+            let inv = Self::normal_inverse(&rows);
+            let u = Self::solve_u(&rows, &rhs, &inv);
             us[j] = u;
             for (r, y) in rows.iter().zip(&rhs) {
                 out.push(y - r.dot(&u));
@@ -140,11 +156,86 @@ impl System<'_> {
         (DVector::from_vec(out), us)
     }
 
+    /// Derivatives of v_j with respect to the direction parameters: (parameter index, ∂v_j/∂p).
+    fn dir_derivatives(p: &[f64], j: usize) -> Vec<(usize, Vector3<f64>)> {
+        match j {
+            2 => vec![(0, Vector3::new(-p[0].sin(), p[0].cos(), 0.0))],
+            3..=5 => {
+                let i = 1 + 2 * (j - 3);
+                let (a, e) = (p[i], p[i + 1]);
+                vec![
+                    (i, Vector3::new(-e.cos() * a.sin(), e.cos() * a.cos(), 0.0)),
+                    (i + 1, Vector3::new(-e.sin() * a.cos(), -e.sin() * a.sin(), e.cos())),
+                ]
+            }
+            _ => Vec::new(),
+        }
+    }
+
+    /// The exact Jacobian of the variable-projection residual `r = y − A u(p)`, `u = A⁺y`:
+    /// `∂r/∂p = −(P⊥ (∂A/∂p) u + A (AᵀA)⁻¹ (∂A/∂p)ᵀ r)` with `P⊥ = I − A(AᵀA)⁻¹Aᵀ` (Golub–Pereyra).
+    /// Kaufman's cheaper approximation drops the second term; far from a consistent branch the
+    /// residual is large and the approximation then misleads Levenberg–Marquardt, so the exact
+    /// form is used.
     fn jacobian(&self, p: &[f64]) -> DMatrix<f64> {
+        let v = dir_from_params(p);
+        let mut blocks = Vec::new();
+        let mut total = 0;
+        for j in 1..6 {
+            let (rows, rhs) = self.rows(&v, j);
+            if rows.is_empty() {
+                continue;
+            }
+            let inv = Self::normal_inverse(&rows);
+            let u = Self::solve_u(&rows, &rhs, &inv);
+            let res: Vec<f64> = rows.iter().zip(&rhs).map(|(r, y)| y - r.dot(&u)).collect();
+            // per row and parameter: the derivative of the row vector
+            let mut dau = DMatrix::<f64>::zeros(rows.len(), 7);
+            let mut g = nalgebra::Matrix3xX::<f64>::zeros(7);
+            let mut r = 0;
+            let vj = v[j];
+            for pr in self.pairs {
+                if !pr.free.contains(&j) {
+                    continue;
+                }
+                let vk = v[pr.k];
+                let mut add = |pi: usize, dx: Vector3<f64>, dy: Vector3<f64>| {
+                    dau[(r, pi)] += dx.dot(&u);
+                    dau[(r + 1, pi)] += dy.dot(&u);
+                    let mut col = g.column_mut(pi);
+                    col += dx * res[r] + dy * res[r + 1];
+                };
+                for (pi, dv) in Self::dir_derivatives(p, j) {
+                    // X row (I − v_k v_kᵀ) v_j, Y row v_j × v_k
+                    add(pi, dv - vk * vk.dot(&dv), dv.cross(&vk));
+                }
+                for (pi, dv) in Self::dir_derivatives(p, pr.k) {
+                    add(pi, -(dv * vk.dot(&vj) + vk * dv.dot(&vj)), vj.cross(&dv));
+                }
+                r += 2;
+            }
+            let a = DMatrix::from_fn(rows.len(), 3, |i, c| rows[i][c]);
+            let inv_d = DMatrix::from_fn(3, 3, |i, c| inv[(i, c)]);
+            let g_d = DMatrix::from_fn(3, 7, |i, c| g[(i, c)]);
+            let atd = a.transpose() * &dau;
+            let block = &a * (&inv_d * (atd - g_d)) - dau;
+            total += block.nrows();
+            blocks.push(block);
+        }
+        let mut jac = DMatrix::zeros(total, 7);
+        let mut r0 = 0;
+        for b in blocks {
+            jac.view_mut((r0, 0), (b.nrows(), 7)).copy_from(&b);
+            r0 += b.nrows();
+        }
+        jac
+    }
+
+    #[cfg(test)]
+    fn jacobian_fd(&self, p: &[f64]) -> DMatrix<f64> {
         let base = self.residuals(p).0;
         let mut jac = DMatrix::zeros(base.len(), 7);
         for c in 0..7 {
-            // central differences, step 1e-7 rad: truncation ~1e-14·|r'''|, rounding ~1e-16·|r|/1e-7
             let h = 1e-7;
             let mut pp = p.to_vec();
             let mut pm = p.to_vec();
@@ -207,6 +298,75 @@ pub fn radial_roots(u: &Vector3<f64>, v: &Vector3<f64>, home_length: f64) -> Opt
     Some([s1.sqrt(), s2.sqrt()])
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use platform_model::{ClampedPair, SymmetricHexapod};
+
+    #[test]
+    fn analytic_jacobian_matches_finite_differences() {
+        let g = SymmetricHexapod::default().build().unwrap();
+        let (mut base, mut platform) = (*g.base(), *g.platform());
+        for i in 0..6 {
+            base[i].z += 4.0 * i as f64 - 9.0;
+            platform[i].z += 3.0 * (i as f64 - 2.0);
+        }
+        let g = platform_model::Geometry::new("t", base, platform, *g.home()).unwrap();
+        let h = g.in_home_frame().unwrap();
+        // exact invariants X, Y of the true geometry
+        let pairs: Vec<PairInvariants> = (2..=5)
+            .map(|k| {
+                let pair = ClampedPair::new(1, k).unwrap();
+                let vk = h.platform[k as usize - 1].normalize();
+                let free = pair.free_legs();
+                PairInvariants {
+                    k: k as usize - 1,
+                    free,
+                    x: free.map(|j| h.platform[j].dot(&((Matrix3::identity() - vk * vk.transpose()) * h.base[j]))),
+                    y: free.map(|j| h.platform[j].dot(&vk.cross(&h.base[j]))),
+                }
+            })
+            .collect();
+        let sys = System { pairs: &pairs };
+        let dirs: [Vector3<f64>; 6] = std::array::from_fn(|j| if j == 0 { Vector3::zeros() } else { h.platform[j].normalize() });
+        let p = params_from_dirs(&dirs);
+        let (r, u) = sys.residuals(&p);
+        assert!(r.amax() < 1e-8, "{}", r.amax());
+        for j in 1..6 {
+            assert!((u[j] - h.base[j] * h.platform[j].norm()).norm() < 1e-8);
+        }
+        let ja = sys.jacobian(&p);
+        let jf = sys.jacobian_fd(&p);
+        let scale = jf.amax();
+        assert!((ja - &jf).amax() < 1e-6 * scale, "{}", scale);
+        // away from the solution, with a large residual, the exact (Golub–Pereyra) form still holds
+        let q: Vec<f64> = p.iter().enumerate().map(|(i, x)| x + 0.05 * (i as f64 - 3.0)).collect();
+        assert!(sys.residuals(&q).0.amax() > 100.0);
+        let (ja, jf) = (sys.jacobian(&q), sys.jacobian_fd(&q));
+        assert!((ja - &jf).amax() < 1e-6 * jf.amax(), "{}", jf.amax());
+        // and stage 2 recovers the geometry from the nominal start, both radial roots included
+        let nominal = SymmetricHexapod::default().build().unwrap().in_home_frame().unwrap();
+        let s2 = stage2(&pairs, &nominal, &g.home_lengths());
+        assert!(s2.rms < 1e-6, "{}", s2.rms);
+        let geo = s2.geometry([0, 0, 0, 0, 0, 0], &nominal).unwrap();
+        let choice = s2.nearest_choice(&h);
+        let best = s2.geometry(choice, &h).unwrap();
+        for j in 1..6 {
+            assert!((best.base[j] - h.base[j]).norm() < 1e-6);
+            assert!((best.platform[j] - h.platform[j]).norm() < 1e-6);
+            let [r0, r1] = s2.radii[j].unwrap();
+            assert!((r0 * r1 - (h.base[j].norm() * h.platform[j].norm())).abs() < 1e-6 * r0 * r1);
+        }
+        assert!(geo.platform[1].x > 0.0);
+    }
+}
+
+/// Evaluation budget of stage 2 (the crate's `patience`: at most 10·(7+1) = 80 residual
+/// evaluations). A consistent branch converges in under 10 from the nominal; an inconsistent one
+/// (wrong mirror choice for some pair) has no exact solution and is handed to stage 3 wherever its
+/// budget ends, since stage 3 decides on the raw lengths.
+const STAGE2_PATIENCE: usize = 10;
+
 /// Stage 2 from the nominal directions.
 ///
 /// `home` are the measured home lengths; `pairs` one invariant set per pair (1,k).
@@ -217,7 +377,7 @@ pub fn stage2(pairs: &[PairInvariants], nominal: &HomeGeometry, home: &[f64; 6])
     });
     let start = params_from_dirs(&nominal_dirs);
     let problem = Problem { sys: System { pairs }, p: nalgebra::SVector::<f64, 7>::from(start) };
-    let (problem, _report) = LevenbergMarquardt::new().minimize(problem);
+    let (problem, report) = LevenbergMarquardt::new().with_patience(STAGE2_PATIENCE).minimize(problem);
     let p = problem.p;
     let (r, u) = problem.sys.residuals(p.as_slice());
     let jac = problem.sys.jacobian(p.as_slice());
@@ -238,6 +398,7 @@ pub fn stage2(pairs: &[PairInvariants], nominal: &HomeGeometry, home: &[f64; 6])
         singular_values,
         rank_deficient,
         radii,
+        evaluations: report.number_of_evaluations,
     }
 }
 

@@ -46,6 +46,9 @@ pub enum Termination {
     Converged,
     /// Hit the evaluation limit.
     MaxEvaluations,
+    /// Progress stalled far from any fit of the data (RMS above the stall threshold and less than
+    /// 10 % cost decrease over 10 steps): a wrong branch's basin, kept and ranked as it is.
+    Stalled,
     /// Numerical failure (NaN, singular Jacobian at machine precision, …).
     Failed(String),
 }
@@ -68,18 +71,159 @@ pub struct Refinement {
 /// Options of stage 3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stage3Options {
-    /// Evaluation limit factor (the crate's `patience`: evaluations ≤ patience·(n+1)). Default 4.
+    /// Evaluation limit factor for [`refine_dense`] (the crate's `patience`). Default 4.
     pub patience: usize,
+    /// Iteration limit of [`refine`]. Default 100.
+    pub max_iterations: usize,
+    /// [`refine`] stops when a step changes the cost by less than this relative amount or the
+    /// parameters by less than `xtol` relative. Default 1e-10: each residual is a difference of
+    /// two ~1 m lengths, rounded to ~1e-13 mm, so the cost itself is only known to about 1e-10
+    /// relative at the noise level of real data; stopping there moves the estimate by nanometres.
+    pub ftol: f64,
+    /// Relative step tolerance of [`refine`]. Default 1e-12.
+    pub xtol: f64,
+    /// [`refine`] gives up on a start whose RMS residual stays above this (mm) while the cost
+    /// decreases by less than 10 % over 10 accepted steps. Default ∞ (never); the calibration
+    /// sets it to its "not a fit" threshold, so that wrong branches cost little.
+    pub stall_above_rms: f64,
 }
 
 impl Default for Stage3Options {
     fn default() -> Self {
-        Stage3Options { patience: 4 }
+        Stage3Options { patience: 4, max_iterations: 100, ftol: 1e-10, xtol: 1e-12, stall_above_rms: f64::INFINITY }
     }
 }
 
-/// Levenberg–Marquardt from `start` with the analytic Jacobian.
+/// Levenberg–Marquardt from `start`, exploiting the structure of the problem.
+///
+/// Each pose angle enters only the four residuals of its pose, so `JᵀJ = [[A, B], [Bᵀ, D]]` with
+/// D diagonal. Each damped step `(JᵀJ + λ diag(JᵀJ)) δ = −Jᵀr` is solved through the Schur
+/// complement `(A_λ − B D_λ⁻¹ Bᵀ) δ_g = −(g_g − B D_λ⁻¹ g_θ)`, a system of the size of the
+/// geometry (27), then `δ_θ = −D_λ⁻¹ (g_θ + Bᵀ δ_g)`. Marquardt's diagonal scaling; λ is divided by
+/// 3 after an accepted step and multiplied by 4 after a rejected one. The dense reference is
+/// [`refine_dense`]; both reach the same optimum (tested).
 pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) -> Refinement {
+    let ng = model.n_geometry();
+    let n = model.n_params();
+    let mut x = start;
+    let mut r = model.residuals(&x);
+    let mut cost = r.norm_squared();
+    let mut evaluations = 1;
+    let mut lambda = 1e-3;
+    let mut termination = Termination::MaxEvaluations;
+    if !cost.is_finite() {
+        return Refinement { rms: f64::NAN, ssr: f64::NAN, params: x, evaluations, termination: Termination::Failed("non-finite start".into()) };
+    }
+    let rows_of_pose = model.pose_rows();
+    let m = r.len() as f64;
+    let mut history: Vec<f64> = vec![cost];
+    'outer: for _ in 0..opts.max_iterations {
+        if history.len() > 10 {
+            let old = history[history.len() - 11];
+            if cost > 0.9 * old && (cost / m).sqrt() > opts.stall_above_rms {
+                termination = Termination::Stalled;
+                break;
+            }
+        }
+        let j = model.jacobian(&x);
+        let jg = j.columns(0, ng);
+        let a = jg.transpose() * jg;
+        let gg = jg.transpose() * &r;
+        let np = n - ng;
+        let mut bcols = DMatrix::zeros(ng, np);
+        let mut d = DVector::zeros(np);
+        let mut gt = DVector::zeros(np);
+        for (i, rows) in rows_of_pose.iter().enumerate() {
+            let col = ng + i;
+            let mut dd = 0.0;
+            let mut g = 0.0;
+            for row in rows.clone() {
+                let v = j[(row, col)];
+                dd += v * v;
+                g += v * r[row];
+                for c in 0..ng {
+                    bcols[(c, i)] += j[(row, c)] * v;
+                }
+            }
+            d[i] = dd;
+            gt[i] = g;
+        }
+        if gg.amax().max(gt.amax()) == 0.0 {
+            termination = Termination::Converged;
+            break;
+        }
+        loop {
+            let mut s = a.clone();
+            for c in 0..ng {
+                s[(c, c)] += lambda * a[(c, c)].max(1e-300);
+            }
+            let dl: DVector<f64> = d.map(|v| v * (1.0 + lambda) + 1e-300);
+            let mut rhs = gg.clone();
+            for i in 0..np {
+                let bi = bcols.column(i);
+                let w = 1.0 / dl[i];
+                rhs.axpy(-gt[i] * w, &bi, 1.0);
+                // S −= b bᵀ / d
+                for c2 in 0..ng {
+                    let f = bi[c2] * w;
+                    if f != 0.0 {
+                        for c1 in 0..ng {
+                            s[(c1, c2)] -= bi[c1] * f;
+                        }
+                    }
+                }
+            }
+            let Some(ch) = s.cholesky() else {
+                lambda *= 4.0;
+                if lambda > 1e16 {
+                    termination = Termination::Failed("damped normal equations not positive definite".into());
+                    break 'outer;
+                }
+                continue;
+            };
+            let dg = -ch.solve(&rhs);
+            let mut step = DVector::zeros(n);
+            step.rows_mut(0, ng).copy_from(&dg);
+            for i in 0..np {
+                step[ng + i] = -(gt[i] + bcols.column(i).dot(&dg)) / dl[i];
+            }
+            let xn = &x + &step;
+            let rn = model.residuals(&xn);
+            evaluations += 1;
+            let cn = rn.norm_squared();
+            if cn.is_finite() && cn <= cost {
+                let small_f = cost - cn <= opts.ftol * cost;
+                let small_x = step.norm() <= opts.xtol * (1.0 + x.norm());
+                x = xn;
+                r = rn;
+                cost = cn;
+                history.push(cost);
+                lambda = (lambda / 3.0).max(1e-12);
+                if small_f || small_x || cost == 0.0 {
+                    termination = Termination::Converged;
+                    break 'outer;
+                }
+                break;
+            }
+            if cn.is_finite() && cn - cost <= opts.ftol * cost {
+                // the step changes the cost only by rounding: a minimum at machine precision
+                termination = Termination::Converged;
+                break 'outer;
+            }
+            lambda *= 4.0;
+            if lambda > 1e16 {
+                // no downhill step at machine precision: a minimum
+                termination = Termination::Converged;
+                break 'outer;
+            }
+        }
+    }
+    Refinement { rms: (cost / r.len() as f64).sqrt(), ssr: cost, params: x, evaluations, termination }
+}
+
+/// Levenberg–Marquardt of the `levenberg-marquardt` crate (dense QR of the whole Jacobian) from
+/// `start`: the reference implementation that [`refine`] is tested against.
+pub fn refine_dense(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) -> Refinement {
     let lm = LevenbergMarquardt::new().with_patience(opts.patience);
     let (problem, report) = lm.minimize(Problem { model, x: start });
     let r = model.residuals(&problem.x);

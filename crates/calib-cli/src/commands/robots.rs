@@ -24,7 +24,11 @@ pub fn run(args: &RobotsArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let list = RobotList {
         robots: platform_model::BUILTINS
             .iter()
-            .map(|b| RobotEntry { name: b.name, spec: format!("builtin:{}", b.name), description: b.description })
+            .map(|b| RobotEntry {
+                name: b.name,
+                spec: format!("builtin:{}", b.name),
+                description: b.description,
+            })
             .collect(),
     };
     if args.json {

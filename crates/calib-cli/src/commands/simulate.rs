@@ -3,7 +3,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use platform_model::{Measurements, Noise, Simulation, parse_measurements, simulate, write_measurements};
+use platform_model::{
+    Measurements, Noise, Simulation, parse_measurements, simulate, write_measurements,
+};
 
 use crate::args::SimulateArgs;
 use crate::error::CliError;
@@ -29,7 +31,10 @@ impl Config {
             protocol: args.protocol.clone(),
             output: args.output.clone(),
         };
-        output::ensure_not_input(&config.output, &input::input_files(&[&config.robot], &[&config.protocol]))?;
+        output::ensure_not_input(
+            &config.output,
+            &input::input_files(&[&config.robot], &[&config.protocol]),
+        )?;
         Ok(config)
     }
 }
@@ -81,7 +86,10 @@ fn header(config: &Config, name: &str, noise: Noise, seed: u64, sim: &Simulation
         Noise::Gaussian { sigma } => format!("gaussian, sigma = {sigma:?} mm"),
     };
     let mut lines = vec![
-        format!("simulated by gough-calib {} simulate", env!("CARGO_PKG_VERSION")),
+        format!(
+            "simulated by gough-calib {} simulate",
+            env!("CARGO_PKG_VERSION")
+        ),
         format!("robot: {} (name {name:?})", config.robot),
         format!("protocol: {}", config.protocol.display()),
         format!("noise: {noise}"),
@@ -89,12 +97,19 @@ fn header(config: &Config, name: &str, noise: Noise, seed: u64, sim: &Simulation
         "true angles (degrees), one list per [[pair]] block:".to_string(),
     ];
     for (pm, angles) in sim.measurements.pairs.iter().zip(&sim.angles) {
-        let deg: Vec<String> = angles.iter().map(|a| format!("{:?}", a.to_degrees())).collect();
+        let deg: Vec<String> = angles
+            .iter()
+            .map(|a| format!("{:?}", a.to_degrees()))
+            .collect();
         lines.push(format!("  {}: [{}]", pm.pair.label(), deg.join(", ")));
     }
     // a comment must stay one line, whatever the paths contain
     lines
         .into_iter()
-        .map(|l| l.chars().map(|c| if c.is_control() { '?' } else { c }).collect())
+        .map(|l| {
+            l.chars()
+                .map(|c| if c.is_control() { '?' } else { c })
+                .collect()
+        })
         .collect()
 }

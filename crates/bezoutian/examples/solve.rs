@@ -1,0 +1,73 @@
+//! `cargo run --release -p bezoutian --example solve -- FILE [--exact]`
+//!
+//! Reads one polynomial per line and prints every isolated root as JSON:
+//! `{"variables": [..], "roots": [{"coords": [{"re": .., "im": ..}, ..], "residual": ..,
+//! "multiplicity": .., "real": true}]}`. With `--exact` prints the exact Dixon resultant:
+//! for `n + 1` polynomials in `n` variables all variables are eliminated (a number, zero
+//! iff — under the KSY condition — they have a common root); for `n` polynomials in `n`
+//! variables the last variable is kept as the hidden one.
+use bezoutian::{dixon_resultant_exact, parse_system, solve_system, Coeff, SolveOptions};
+use serde_json::{json, Value};
+use std::process::ExitCode;
+
+fn run() -> Result<Value, String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let exact = args.iter().any(|a| a == "--exact");
+    let files: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    if let Some(bad) = args.iter().find(|a| a.starts_with("--") && *a != "--exact") {
+        return Err(format!("unknown option {bad}"));
+    }
+    let [file] = files.as_slice() else {
+        return Err("usage: solve FILE [--exact]".into());
+    };
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{file}: {e}"))?;
+    let (vars, polys) = parse_system(&text).map_err(|e| format!("{file}: {e}"))?;
+    if exact {
+        let n = vars.len();
+        let eliminate: Vec<usize> = if polys.len() == n + 1 {
+            (0..n).collect()
+        } else if polys.len() == n && n >= 1 {
+            (0..n - 1).collect()
+        } else {
+            return Err(format!("--exact needs n+1 or n polynomials in n variables; got {} in {n}", polys.len()));
+        };
+        let r = dixon_resultant_exact(&polys, &eliminate).map_err(|e| e.to_string())?;
+        let hidden = r.hidden.map(|h| vars[h].clone());
+        return Ok(json!({
+            "variables": vars,
+            "eliminated": eliminate.iter().map(|&i| vars[i].clone()).collect::<Vec<_>>(),
+            "hidden": hidden,
+            "resultant": r.resultant.coeffs().iter().map(|c| c.to_string()).collect::<Vec<_>>(),
+            "degree": r.resultant.degree(),
+            "dixon_size": [r.dixon_size.0, r.dixon_size.1],
+            "rank": r.rank,
+        }));
+    }
+    let fpolys: Vec<_> = polys.iter().map(|p| p.map(f64::from_rational)).collect();
+    let roots = solve_system(&fpolys, &SolveOptions::default()).map_err(|e| e.to_string())?;
+    let roots: Vec<Value> = roots
+        .iter()
+        .map(|r| {
+            json!({
+                "coords": r.coords.iter().map(|z| json!({"re": z.re, "im": z.im})).collect::<Vec<_>>(),
+                "residual": r.residual,
+                "multiplicity": r.multiplicity,
+                "real": r.is_real,
+            })
+        })
+        .collect();
+    Ok(json!({"variables": vars, "roots": roots}))
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(v) => {
+            println!("{v}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

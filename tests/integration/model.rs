@@ -1,0 +1,878 @@
+//! platform-model: frame invariance, the home frame, file round trips, and every validation
+//! error that a file or a constructor can produce.
+
+use approx::assert_relative_eq;
+use nalgebra::{Matrix3, Unit, Vector3};
+use platform_model::strategies::{arb_angles, arb_geometry, arb_protocol};
+use platform_model::{
+    ClampedPair, Geometry, HomeFrame, MeasurementChecks, ModelError, Motion, Noise, Pose, Protocol,
+    ProtocolPair, SymmetricHexapod, builtin, load_robot, parse_measurements,
+    parse_measurements_with, parse_protocol, parse_robot, read_file, rodrigues, simulate,
+    write_measurements, write_protocol, write_robot,
+};
+use proptest::prelude::*;
+
+/// A rigid motion with any rotation and a translation of up to a metre.
+fn arb_rigid() -> impl Strategy<Value = Pose> {
+    (
+        (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64),
+        -3.1..3.1f64,
+        prop::array::uniform3(-1000.0..1000.0f64),
+    )
+        .prop_filter_map("axis too short", |((x, y, z), angle, t)| {
+            let v = Vector3::new(x, y, z);
+            (v.norm() > 0.1)
+                .then(|| Pose::new(rodrigues(&Unit::new_normalize(v), angle), Vector3::from(t)))
+        })
+}
+
+fn compose(a: &Pose, b: &Pose) -> Pose {
+    Pose::new(
+        a.rotation * b.rotation,
+        a.rotation * b.position + a.position,
+    )
+}
+
+fn inverse(a: &Pose) -> Pose {
+    let rt = a.rotation.transpose();
+    Pose::new(rt, -(rt * a.position))
+}
+
+/// The same robot described in other base and platform frames: `new = frame(old)`.
+fn reframed(g: &Geometry, base_frame: &Pose, platform_frame: &Pose) -> Geometry {
+    Geometry::new(
+        "reframed",
+        std::array::from_fn(|i| base_frame.apply(&g.base()[i])),
+        std::array::from_fn(|i| platform_frame.apply(&g.platform()[i])),
+        compose(&compose(base_frame, g.home()), &inverse(platform_frame)),
+    )
+    .expect("a rigid change of frames keeps a geometry valid")
+}
+
+/// Pairs of the paper's protocol and two others, including one listed "backwards".
+fn pairs() -> Vec<ClampedPair> {
+    [(1, 2), (1, 3), (1, 4), (1, 5), (3, 6), (5, 2)]
+        .into_iter()
+        .map(|(p, k)| ClampedPair::new(p, k).unwrap())
+        .collect()
+}
+
+fn assert_lengths_eq(a: &[f64; 6], b: &[f64; 6]) {
+    for i in 0..6 {
+        assert_relative_eq!(a[i], b[i], max_relative = 1e-10);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn leg_lengths_do_not_depend_on_the_frames(
+        g in arb_geometry(),
+        base_frame in arb_rigid(),
+        platform_frame in arb_rigid(),
+        angles in arb_angles(),
+    ) {
+        let moved = reframed(&g, &base_frame, &platform_frame);
+        let home = g.in_home_frame().unwrap().to_geometry("home frame").unwrap();
+        assert_lengths_eq(&moved.home_lengths(), &g.home_lengths());
+        assert_lengths_eq(&home.home_lengths(), &g.home_lengths());
+        for pair in pairs() {
+            for &theta in &angles {
+                let l = g.pair_leg_lengths(pair, theta);
+                assert_lengths_eq(&moved.pair_leg_lengths(pair, theta), &l);
+                assert_lengths_eq(&home.pair_leg_lengths(pair, theta), &l);
+            }
+        }
+        // the home frame is intrinsic: both descriptions give the same home-frame coordinates
+        let (a, b) = (g.in_home_frame().unwrap(), moved.in_home_frame().unwrap());
+        for i in 0..6 {
+            assert_relative_eq!(a.base[i], b.base[i], epsilon = 1e-8);
+            assert_relative_eq!(a.platform[i], b.platform[i], epsilon = 1e-8);
+        }
+    }
+
+    #[test]
+    fn home_frame_round_trips_and_has_its_defining_shape(
+        g in arb_geometry(),
+        p in prop::array::uniform3(-2000.0..2000.0f64),
+    ) {
+        let f = g.home_frame().unwrap();
+        let p = Vector3::from(p);
+        assert_relative_eq!(f.to_home(&f.to_base(&p)), p, epsilon = 1e-9);
+        assert_relative_eq!(f.to_base(&f.to_home(&p)), p, epsilon = 1e-9);
+        assert_relative_eq!(f.axes.transpose() * f.axes, Matrix3::identity(), epsilon = 1e-12);
+        assert_relative_eq!(f.axes.determinant(), 1.0, epsilon = 1e-12);
+        let b = g.platform_in_base(g.home());
+        let (b1, b2, b3) = (f.to_home(&b[0]), f.to_home(&b[1]), f.to_home(&b[2]));
+        assert!(b1.norm() < 1e-9);
+        assert!(b2.x > 0.0 && b2.y.abs() < 1e-9 && b2.z.abs() < 1e-9);
+        assert!(b3.y > 0.0 && b3.z.abs() < 1e-9);
+        let h = g.in_home_frame().unwrap();
+        for (i, bi) in b.iter().enumerate() {
+            assert_relative_eq!(f.to_base(&h.base[i]), g.base()[i], epsilon = 1e-9);
+            assert_relative_eq!(f.to_base(&h.platform[i]), *bi, epsilon = 1e-9);
+        }
+    }
+
+    #[test]
+    fn robot_file_round_trips_exactly(g in arb_geometry(), below in 0.0..50.0f64, above in 0.1..50.0f64) {
+        prop_assert_eq!(&parse_robot(&write_robot(&g, &["a comment"])).unwrap(), &g);
+        let l = g.home_lengths();
+        let min = l.iter().cloned().fold(f64::INFINITY, f64::min) - below;
+        let max = l.iter().cloned().fold(0.0, f64::max) + above;
+        let limited = g.with_stroke([min.max(0.0), max]).unwrap();
+        prop_assert_eq!(&parse_robot(&write_robot(&limited, &[])).unwrap(), &limited);
+    }
+
+    #[test]
+    fn measurement_file_round_trips_exactly(
+        g in arb_geometry(),
+        protocol in arb_protocol(),
+        driven_angles in arb_angles(),
+        amplitude in 0.0..0.01f64,
+        seed in 0..u64::MAX / 2,
+    ) {
+        let mut protocol = Protocol { noise: Noise::Uniform { amplitude }, seed, ..protocol };
+        let pair = ClampedPair::new(2, 6).unwrap();
+        let lengths = driven_angles.iter().map(|t| g.pair_leg_lengths(pair, *t)[3]).collect();
+        protocol.pairs.push(ProtocolPair {
+            pair,
+            motion: Motion::Driven { leg: 3, lengths, hints: Some(driven_angles.clone()) },
+        });
+        let m = simulate(&g, &protocol).unwrap().measurements;
+        prop_assert_eq!(m.pairs[4].driven, Some(3));
+        prop_assert_eq!(&parse_measurements(&write_measurements(&m, &["x", "y"])).unwrap(), &m);
+    }
+
+    #[test]
+    fn protocol_file_round_trips(
+        protocol in arb_protocol(),
+        sigma in 0.0..0.01f64,
+        seed in 0..u64::MAX / 2,
+        lengths in prop::collection::vec(400.0..800.0f64, 1..6),
+        hinted in any::<bool>(),
+    ) {
+        let mut protocol = Protocol { noise: Noise::Gaussian { sigma }, seed, ..protocol };
+        let hints = hinted.then(|| lengths.iter().enumerate().map(|(i, _)| (i as f64 * 7.0 - 20.0).to_radians()).collect());
+        protocol.pairs.push(ProtocolPair {
+            pair: ClampedPair::new(4, 1).unwrap(),
+            motion: Motion::Driven { leg: 2, lengths, hints },
+        });
+        let back = parse_protocol(&write_protocol(&protocol, &["comment"])).unwrap();
+        prop_assert_eq!(back.noise, protocol.noise);
+        prop_assert_eq!(back.seed, protocol.seed);
+        prop_assert_eq!(back.pairs.len(), protocol.pairs.len());
+        // Angles are radians in memory and degrees in the file: radians -> degrees -> radians can
+        // be off by an ulp (e.g. -6° gives -0.1047197551196598 back as -0.10471975511965978), so
+        // angles are compared to a few ulps; everything else must be bit-identical.
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 4.0 * f64::EPSILON * x.abs().max(y.abs()))
+        };
+        for (b, p) in back.pairs.iter().zip(&protocol.pairs) {
+            prop_assert_eq!(b.pair, p.pair);
+            match (&b.motion, &p.motion) {
+                (Motion::Angles(x), Motion::Angles(y)) => prop_assert!(close(x, y), "{x:?} vs {y:?}"),
+                (
+                    Motion::Driven { leg: l1, lengths: x, hints: h1 },
+                    Motion::Driven { leg: l2, lengths: y, hints: h2 },
+                ) => {
+                    prop_assert_eq!(l1, l2);
+                    prop_assert_eq!(x, y);
+                    prop_assert_eq!(h1.is_some(), h2.is_some());
+                    if let (Some(h1), Some(h2)) = (h1, h2) {
+                        prop_assert!(close(h1, h2), "{h1:?} vs {h2:?}");
+                    }
+                }
+                (x, y) => prop_assert!(false, "motion kind changed: {x:?} vs {y:?}"),
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// every validation error
+
+fn hexapod() -> Geometry {
+    SymmetricHexapod::default().build().unwrap()
+}
+
+fn rebuilt(
+    edit: impl FnOnce(&mut [Vector3<f64>; 6], &mut [Vector3<f64>; 6], &mut Pose),
+) -> Result<Geometry, ModelError> {
+    let g = hexapod();
+    let (mut base, mut platform, mut home) = (*g.base(), *g.platform(), *g.home());
+    edit(&mut base, &mut platform, &mut home);
+    Geometry::new("edited", base, platform, home)
+}
+
+const ROBOT: &str = r#"
+name = "flat"
+base = [[300,0,0],[150,260,0],[-150,260,0],[-300,0,0],[-150,-260,0],[150,-260,0]]
+platform = [[100,50,0],[-10,110,0],[-90,60,0],[-90,-60,0],[-10,-110,0],[100,-50,0]]
+[home]
+position = [0, 0, 500]
+"#;
+
+fn robot_err(from: &str, to: &str) -> ModelError {
+    let text = ROBOT.replace(from, to);
+    assert_ne!(text, ROBOT, "the edit `{from}` applies");
+    parse_robot(&text).expect_err("invalid robot")
+}
+
+const MEASUREMENTS: &str = "units = \"mm\"
+home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]
+[[pair]]
+clamped = [1, 2]
+driven = 3
+poses = [[600.0, 601.0, 610.0, 603.5, 604.5, 605.5], [600.0, 601.0, 590.0, 602.5, 603.5, 604.5]]
+";
+
+fn measurement_err(from: &str, to: &str) -> ModelError {
+    let text = MEASUREMENTS.replace(from, to);
+    assert_ne!(text, MEASUREMENTS, "the edit `{from}` applies");
+    parse_measurements(&text).expect_err("invalid measurements")
+}
+
+const PROTOCOL: &str = "seed = 1
+noise = { kind = \"uniform\", amplitude = 0.001 }
+[[pair]]
+clamped = [1, 3]
+driven = 4
+lengths = [600.0, 610.0]
+";
+
+fn protocol_err(from: &str, to: &str) -> ModelError {
+    let text = PROTOCOL.replace(from, to);
+    assert_ne!(text, PROTOCOL, "the edit `{from}` applies");
+    parse_protocol(&text).expect_err("invalid protocol")
+}
+
+/// Asserts an `InvalidKey` error at `key` whose problem contains `fragment`.
+#[track_caller]
+fn assert_invalid_key(e: ModelError, key: &str, fragment: &str) {
+    match &e {
+        ModelError::InvalidKey { key: k, problem } => {
+            assert_eq!(k, key, "{e}");
+            assert!(problem.contains(fragment), "{e}");
+        }
+        other => panic!("expected InvalidKey at `{key}`, got {other:?}"),
+    }
+}
+
+#[track_caller]
+fn assert_missing_key(e: ModelError, key: &str) {
+    assert_eq!(
+        e,
+        ModelError::MissingKey {
+            key: key.to_string()
+        }
+    );
+}
+
+#[test]
+fn the_fixtures_are_valid() {
+    parse_robot(ROBOT).unwrap();
+    parse_measurements(MEASUREMENTS).unwrap();
+    parse_protocol(PROTOCOL).unwrap();
+    simulate(
+        &parse_robot(ROBOT).unwrap(),
+        &parse_protocol(PROTOCOL).unwrap(),
+    )
+    .unwrap();
+}
+
+#[test]
+fn non_finite_numbers() {
+    let e = rebuilt(|b, _, _| b[2].y = f64::NAN).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::NonFinite { what, value } if what == "base[2][1]" && value.is_nan()),
+        "{e:?}"
+    );
+    let e = rebuilt(|_, p, _| p[5].z = f64::INFINITY).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::NonFinite { what, .. } if what == "platform[5][2]"),
+        "{e:?}"
+    );
+    let e = rebuilt(|_, _, h| h.position.x = f64::NEG_INFINITY).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::NonFinite { what, .. } if what == "home.position[0]"),
+        "{e:?}"
+    );
+    let e = rebuilt(|_, _, h| h.rotation[(1, 2)] = f64::NAN).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::NonFinite { what, .. } if what == "home.rotation[1][2]"),
+        "{e:?}"
+    );
+    // in a file the key names the coordinate
+    assert_invalid_key(
+        robot_err("[-150,260,0],[-300", "[-150,nan,0],[-300"),
+        "base[2][1]",
+        "not a finite number",
+    );
+    assert_invalid_key(
+        robot_err("position = [0, 0, 500]", "position = [0, inf, 500]"),
+        "home.position[1]",
+        "not a finite",
+    );
+}
+
+#[test]
+fn coincident_base_points() {
+    let e = rebuilt(|b, _, _| b[3] = b[1]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ModelError::CoincidentBase {
+                first: 2,
+                second: 4,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_invalid_key(
+        robot_err(
+            "[150,260,0],[-150,260,0],[-300",
+            "[150,260,0],[150,260,0],[-300",
+        ),
+        "base",
+        "legs 2 and 3 coincide",
+    );
+}
+
+#[test]
+fn coincident_platform_points() {
+    let e = rebuilt(|_, p, _| p[5] = p[0]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ModelError::CoincidentPlatform {
+                first: 1,
+                second: 6,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_invalid_key(
+        robot_err("[-90,-60,0],[-10,-110,0]", "[-90,-60,0],[-90,-60,0]"),
+        "platform",
+        "legs 4 and 5 coincide",
+    );
+}
+
+#[test]
+fn zero_length_leg() {
+    let e = rebuilt(|b, p, h| b[4] = h.apply(&p[4])).unwrap_err();
+    assert!(
+        matches!(e, ModelError::ZeroLengthLeg { leg: 5, .. }),
+        "{e:?}"
+    );
+    assert_invalid_key(
+        robot_err("[[300,0,0],", "[[100,50,500],"),
+        "home",
+        "leg 1 has zero length",
+    );
+}
+
+#[test]
+fn not_a_rotation() {
+    let e = rebuilt(|_, _, h| h.rotation = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0)))
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::NotARotation { det, .. } if det < 0.0),
+        "{e:?}"
+    );
+    let e = rebuilt(|_, _, h| h.rotation *= 1.001).unwrap_err();
+    assert!(
+        matches!(e, ModelError::NotARotation { deviation, .. } if deviation > 1e-3),
+        "{e:?}"
+    );
+    // typed to six digits, a rotation is accepted
+    let c = 30f64.to_radians().cos();
+    let ok = rebuilt(|_, _, h| {
+        h.rotation = Matrix3::new(
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            (c * 1e6).round() / 1e6,
+            -0.5,
+            0.0,
+            0.5,
+            (c * 1e6).round() / 1e6,
+        )
+    });
+    assert!(ok.is_ok(), "{ok:?}");
+    assert_invalid_key(
+        robot_err(
+            "position = [0, 0, 500]",
+            "position = [0, 0, 500]\nrotation = [[0, 1, 0], [1, 0, 0], [0, 0, 1]]",
+        ),
+        "home.rotation",
+        "not a rotation",
+    );
+}
+
+#[test]
+fn degenerate_home_frame() {
+    let collinear = rebuilt(|_, p, _| p[2] = p[0] + (p[1] - p[0]) * 2.5).unwrap();
+    assert_eq!(
+        collinear.home_frame().unwrap_err(),
+        ModelError::DegenerateHomeFrame
+    );
+    assert_eq!(
+        collinear.in_home_frame().unwrap_err(),
+        ModelError::DegenerateHomeFrame
+    );
+    let a = Vector3::new(1.0, 2.0, 3.0);
+    assert_eq!(
+        HomeFrame::from_points(&a, &a, &Vector3::x()).unwrap_err(),
+        ModelError::DegenerateHomeFrame
+    );
+    assert_eq!(
+        HomeFrame::from_points(&a, &(a * 2.0), &(a * 3.0)).unwrap_err(),
+        ModelError::DegenerateHomeFrame
+    );
+}
+
+#[test]
+fn leg_out_of_range() {
+    assert_eq!(
+        ClampedPair::new(0, 2).unwrap_err(),
+        ModelError::LegOutOfRange { leg: 0 }
+    );
+    assert_eq!(
+        ClampedPair::new(1, 7).unwrap_err(),
+        ModelError::LegOutOfRange { leg: 7 }
+    );
+    assert_invalid_key(
+        protocol_err("clamped = [1, 3]", "clamped = [1, -3]"),
+        "pair[0].clamped",
+        "leg number -3 is outside 1..6",
+    );
+    assert_invalid_key(
+        measurement_err("clamped = [1, 2]", "clamped = [8, 2]"),
+        "pair[0].clamped",
+        "leg number 8",
+    );
+    assert_invalid_key(
+        protocol_err("driven = 4", "driven = 7"),
+        "pair[0].driven",
+        "leg number 7 is outside 1..6",
+    );
+    assert_invalid_key(
+        measurement_err("driven = 3", "driven = 0"),
+        "pair[0].driven",
+        "leg number 0 is outside 1..6",
+    );
+}
+
+#[test]
+fn same_leg_twice() {
+    assert_eq!(
+        ClampedPair::new(4, 4).unwrap_err(),
+        ModelError::SameLegTwice { leg: 4 }
+    );
+    assert_invalid_key(
+        protocol_err("clamped = [1, 3]", "clamped = [3, 3]"),
+        "pair[0].clamped",
+        "pair clamps leg 3 twice",
+    );
+    assert_invalid_key(
+        measurement_err("clamped = [1, 2]", "clamped = [2, 2]"),
+        "pair[0].clamped",
+        "twice",
+    );
+}
+
+#[test]
+fn driven_leg_clamped() {
+    let g = hexapod();
+    let pair = ClampedPair::new(1, 3).unwrap();
+    let e = g.driven_angles(pair, 2, 500.0).unwrap_err();
+    assert_eq!(e, ModelError::DrivenLegClamped { leg: 3, p: 1, k: 3 });
+    assert_invalid_key(
+        protocol_err("driven = 4", "driven = 3"),
+        "pair[0].driven",
+        "leg 3 is clamped",
+    );
+    assert_invalid_key(
+        measurement_err("driven = 3", "driven = 1"),
+        "pair[0].driven",
+        "leg 1 is clamped",
+    );
+}
+
+#[test]
+fn unreachable_driven_length() {
+    let g = hexapod();
+    let pair = ClampedPair::new(1, 3).unwrap();
+    let [min, max] = g.leg_sinusoid(pair, 3).length_range();
+    for length in [max + 1.0, min - 1.0] {
+        let e = g.driven_angles(pair, 3, length).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ModelError::Unreachable {
+                    leg: 4,
+                    p: 1,
+                    k: 3,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+    }
+    // in a protocol, simulation names the pair
+    let protocol = parse_protocol(&PROTOCOL.replace("610.0]", &format!("{}]", max + 1.0))).unwrap();
+    assert_invalid_key(
+        simulate(&g, &protocol).unwrap_err(),
+        "pair[0]",
+        "leg 4 cannot reach",
+    );
+}
+
+#[test]
+fn home_outside_stroke() {
+    let g = hexapod();
+    let l = g.home_lengths()[0];
+    let e = g.clone().with_stroke([l + 1.0, l + 100.0]).unwrap_err();
+    assert!(
+        matches!(e, ModelError::HomeOutsideStroke { leg: 1, .. }),
+        "{e:?}"
+    );
+    let e = g
+        .reachable_interval(ClampedPair::new(1, 2).unwrap(), [0.0, l - 1.0])
+        .unwrap_err();
+    assert!(
+        matches!(e, ModelError::HomeOutsideStroke { leg: 1, .. }),
+        "{e:?}"
+    );
+    let robot = format!("{ROBOT}\n[limits]\nleg_length = [100.0, 200.0]\n");
+    assert_invalid_key(
+        parse_robot(&robot).unwrap_err(),
+        "limits.leg_length",
+        "at home, outside the stroke",
+    );
+}
+
+#[test]
+fn io_errors_name_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.toml");
+    let missing = missing.to_str().unwrap();
+    for e in [
+        load_robot(missing).unwrap_err(),
+        read_file(missing).unwrap_err(),
+    ] {
+        assert!(
+            matches!(&e, ModelError::Io { path, .. } if path == missing),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains(missing));
+    }
+    let e = load_robot(dir.path().to_str().unwrap()).unwrap_err();
+    assert!(matches!(e, ModelError::Io { .. }), "{e:?}");
+}
+
+#[test]
+fn syntax_errors_name_the_line() {
+    for e in [
+        parse_robot("name = \"x\"\nbase = [[1, 2, 3]").unwrap_err(),
+        parse_measurements("units = \"mm\"\nhome = [1, 2, 3, 4, 5, 6,]]").unwrap_err(),
+        parse_protocol("seed = 1\n[[pair]\n").unwrap_err(),
+    ] {
+        assert!(
+            matches!(&e, ModelError::Syntax { message } if message.contains("line 2")),
+            "{e:?}"
+        );
+    }
+    // a value of the wrong type is a syntax error too, with its line
+    let e = parse_protocol("seed = 1\nnoise = \"loud\"\n").unwrap_err();
+    assert!(
+        matches!(&e, ModelError::Syntax { message } if message.contains("line 2")),
+        "{e:?}"
+    );
+    let e = robot_err("name = \"flat\"", "name = 3");
+    assert!(matches!(&e, ModelError::Syntax { .. }), "{e:?}");
+}
+
+#[test]
+fn invalid_key_wrong_count() {
+    assert_invalid_key(
+        robot_err("[[300,0,0],", "[[300,0,0],[1,1,1],"),
+        "base",
+        "expected 6 points (one per leg), got 7",
+    );
+    assert_invalid_key(
+        robot_err("[[100,50,0],", "[[100,50],"),
+        "platform[0]",
+        "a point has 3 coordinates, got 2",
+    );
+    assert_invalid_key(
+        robot_err("position = [0, 0, 500]", "position = [0, 500]"),
+        "home.position",
+        "3 coordinates",
+    );
+    assert_invalid_key(
+        robot_err(
+            "position = [0, 0, 500]",
+            "position = [0, 0, 500]\nrotation = [[1, 0, 0]]",
+        ),
+        "home.rotation",
+        "expected 3 rows, got 1",
+    );
+    assert_invalid_key(
+        measurement_err("home = [600.0, ", "home = ["),
+        "home",
+        "expected 6 leg lengths (legs 1..6), got 5",
+    );
+    assert_invalid_key(
+        measurement_err(", 605.5]", "]"),
+        "pair[0].poses[0]",
+        "got 5",
+    );
+    assert_invalid_key(
+        measurement_err("clamped = [1, 2]", "clamped = [1]"),
+        "pair[0].clamped",
+        "a pair clamps 2 legs, got 1",
+    );
+    assert_invalid_key(
+        protocol_err("lengths = [600.0, 610.0]", "lengths = []"),
+        "pair[0].lengths",
+        "no lengths",
+    );
+    assert_invalid_key(
+        protocol_err(
+            "lengths = [600.0, 610.0]",
+            "lengths = [600.0, 610.0]\nangles = [1.0, 2.0, 3.0]",
+        ),
+        "pair[0].angles",
+        "3 angles given as hints for 2 lengths",
+    );
+}
+
+#[test]
+fn invalid_key_negative_length() {
+    let text = format!(
+        "{MEASUREMENTS}\n[[pair]]\nclamped = [1, 3]\nposes = [[600.0, 611.0, 602.0, 613.0, 614.0, 615.0], [600.0, 591.0, 602.0, 593.0, 594.0, 595.0], [600.0, 612.0, 602.0, -3.0, 615.0, 616.0]]\n"
+    );
+    let e = parse_measurements(&text).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "key `pair[1].poses[2][3]`: length must be positive, got -3 mm"
+    );
+    assert_invalid_key(
+        measurement_err("home = [600.0,", "home = [0.0,"),
+        "home[0]",
+        "must be positive, got 0 mm",
+    );
+    assert_invalid_key(
+        protocol_err("[600.0, 610.0]", "[600.0, -610.0]"),
+        "pair[0].lengths[1]",
+        "must be positive",
+    );
+}
+
+#[test]
+fn invalid_key_absurd_length() {
+    assert_invalid_key(
+        measurement_err("604.5, 605.5]", "604.5, 605500.0]"),
+        "pair[0].poses[0][5]",
+        "absurd length 605500 mm",
+    );
+    assert_invalid_key(
+        measurement_err("601.0, 602.0", "601.0, inf"),
+        "home[2]",
+        "not a finite number",
+    );
+    assert_invalid_key(
+        protocol_err("[600.0, 610.0]", "[6e6, 610.0]"),
+        "pair[0].lengths[0]",
+        "absurd length",
+    );
+    assert_invalid_key(
+        protocol_err("amplitude = 0.001", "amplitude = nan"),
+        "noise.amplitude",
+        "finite number >= 0",
+    );
+}
+
+#[test]
+fn invalid_key_unknown_units() {
+    assert_invalid_key(
+        measurement_err("units = \"mm\"", "units = \"in\""),
+        "units",
+        "unknown units \"in\"",
+    );
+    assert_invalid_key(
+        robot_err("name = \"flat\"", "name = \"flat\"\nunits = \"m\""),
+        "units",
+        "only \"mm\" is supported",
+    );
+}
+
+#[test]
+fn invalid_key_clamp_slipped() {
+    assert_invalid_key(
+        measurement_err("[600.0, 601.0, 590.0", "[600.0, 601.02, 590.0"),
+        "pair[0].poses[1][1]",
+        "the clamp slipped",
+    );
+    // within the tolerance it is accepted, and the tolerance is a parameter
+    let text = MEASUREMENTS.replace("[600.0, 601.0, 590.0", "[600.0, 601.005, 590.0");
+    parse_measurements(&text).unwrap();
+    let strict = MeasurementChecks {
+        clamp_tolerance: 0.001,
+        ..MeasurementChecks::default()
+    };
+    assert_invalid_key(
+        parse_measurements_with(&text, &strict).unwrap_err(),
+        "pair[0].poses[1][1]",
+        "slipped",
+    );
+}
+
+#[test]
+fn invalid_key_identical_poses() {
+    assert_invalid_key(
+        measurement_err(
+            "[600.0, 601.0, 590.0, 602.5, 603.5, 604.5]",
+            "[600.0, 601.0, 610.0, 603.5, 604.5, 605.5]",
+        ),
+        "pair[0].poses[1]",
+        "identical to pose 0",
+    );
+    let g = hexapod();
+    let p = parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [10.0, 20.0, 10.0]\n").unwrap();
+    let text = write_measurements(&simulate(&g, &p).unwrap().measurements, &[]);
+    assert_invalid_key(
+        parse_measurements(&text).unwrap_err(),
+        "pair[0].poses[2]",
+        "identical to pose 0",
+    );
+}
+
+#[test]
+fn invalid_key_pose_equal_to_home() {
+    assert_invalid_key(
+        measurement_err(
+            "[600.0, 601.0, 590.0, 602.5, 603.5, 604.5]",
+            "[600.0, 601.0, 602.0, 603.0, 604.0, 605.0]",
+        ),
+        "pair[0].poses[1]",
+        "pose repeats the home lengths",
+    );
+}
+
+#[test]
+fn invalid_key_other_values() {
+    assert_invalid_key(
+        protocol_err("seed = 1", "seed = -4"),
+        "seed",
+        "must be >= 0, got -4",
+    );
+    assert_invalid_key(
+        protocol_err("kind = \"uniform\"", "kind = \"brown\""),
+        "noise.kind",
+        "unknown noise kind",
+    );
+    assert_invalid_key(
+        protocol_err(
+            "driven = 4\nlengths = [600.0, 610.0]",
+            "angles = [10.0, 190.0]",
+        ),
+        "pair[0].angles[1]",
+        "[-180, 180], got 190",
+    );
+    assert_invalid_key(
+        measurement_err(
+            "poses = [[600.0, 601.0, 610.0, 603.5, 604.5, 605.5], [600.0, 601.0, 590.0, 602.5, 603.5, 604.5]]",
+            "poses = []",
+        ),
+        "pair[0].poses",
+        "no poses",
+    );
+    assert_invalid_key(
+        robot_err(
+            "position = [0, 0, 500]",
+            "position = [0, 0, 500]\n[limits]\nleg_length = [9, 3]",
+        ),
+        "limits.leg_length",
+        "0 <= min < max",
+    );
+    let e = hexapod().with_stroke([f64::NAN, 1000.0]).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::InvalidKey { key, .. } if key == "limits.leg_length"),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn missing_keys() {
+    assert_missing_key(robot_err("[home]\nposition = [0, 0, 500]", ""), "home");
+    assert_missing_key(robot_err("position = [0, 0, 500]", ""), "home.position");
+    assert_missing_key(parse_robot("").unwrap_err(), "base");
+    assert_missing_key(robot_err("platform =", "platfrom ="), "platform");
+    assert_missing_key(
+        measurement_err("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]", ""),
+        "home",
+    );
+    assert_missing_key(measurement_err("clamped = [1, 2]", ""), "pair[0].clamped");
+    assert_missing_key(
+        measurement_err(
+            "poses = [[600.0, 601.0, 610.0, 603.5, 604.5, 605.5], [600.0, 601.0, 590.0, 602.5, 603.5, 604.5]]",
+            "",
+        ),
+        "pair[0].poses",
+    );
+    assert_missing_key(
+        parse_measurements("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]").unwrap_err(),
+        "pair (at least one [[pair]] block)",
+    );
+    assert_missing_key(
+        protocol_err("lengths = [600.0, 610.0]", ""),
+        "pair[0].lengths",
+    );
+    assert_missing_key(protocol_err("driven = 4", ""), "pair[0].driven");
+    assert_missing_key(
+        protocol_err("driven = 4\nlengths = [600.0, 610.0]", ""),
+        "pair[0].angles (or driven and lengths)",
+    );
+    assert_missing_key(
+        protocol_err("amplitude = 0.001", "sigma = 0.001"),
+        "noise.amplitude",
+    );
+    assert_missing_key(
+        protocol_err(
+            "kind = \"uniform\", amplitude",
+            "kind = \"gaussian\", amplitude",
+        ),
+        "noise.sigma",
+    );
+    assert_missing_key(
+        parse_protocol("seed = 3").unwrap_err(),
+        "pair (at least one [[pair]] block)",
+    );
+}
+
+#[test]
+fn unknown_builtin() {
+    for e in [
+        builtin("no-such-robot").unwrap_err(),
+        load_robot("builtin:no-such-robot").unwrap_err(),
+    ] {
+        assert!(
+            matches!(&e, ModelError::UnknownBuiltin { name, known } if name == "no-such-robot" && known.contains("nategh-agheli-2009")),
+            "{e:?}"
+        );
+    }
+    for b in platform_model::BUILTINS {
+        assert_eq!(
+            load_robot(&format!("builtin:{}", b.name)).unwrap(),
+            builtin(b.name).unwrap()
+        );
+    }
+}

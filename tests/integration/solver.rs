@@ -1,0 +1,311 @@
+//! The calibration pipeline on planted truths: stage 1 against the closed form, the whole
+//! calibration noise-free on random robots, and the efficiency of the estimator under noise.
+
+use calib_solver::{
+    CalibrationOptions, LengthModel, Origin, RootKind, Stage1Options, calibrate, covariance_std,
+    image, point_errors, refine, refine_dense, stage1_bezoutian, stage1_linear,
+};
+use nalgebra::Vector3;
+use platform_model::strategies::{arb_geometry, arb_protocol};
+use platform_model::{
+    ClampedPair, Geometry, Measurements, Motion, Noise, Protocol, ProtocolPair, builtin, simulate,
+};
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The geometry with every attachment point moved by up to `mm` in each coordinate (seeded).
+pub fn perturbed(g: &Geometry, mm: f64, seed: u64) -> Geometry {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut d = || Vector3::new(rng.random_range(-mm..mm), rng.random_range(-mm..mm), rng.random_range(-mm..mm));
+    let base = std::array::from_fn(|i| g.base()[i] + d());
+    let platform = std::array::from_fn(|i| g.platform()[i] + d());
+    Geometry::new("perturbed", base, platform, *g.home()).expect("a few mm keep a valid geometry")
+}
+
+/// The paper's protocol: pairs (1,2)..(1,5) with the same four angles (degrees).
+pub fn paper_protocol(angles_deg: [f64; 4], noise: Noise, seed: u64) -> Protocol {
+    Protocol {
+        noise,
+        seed,
+        pairs: (2..=5)
+            .map(|k| ProtocolPair {
+                pair: ClampedPair::new(1, k).unwrap(),
+                motion: Motion::Angles(angles_deg.iter().map(|a| a.to_radians()).collect()),
+            })
+            .collect(),
+    }
+}
+
+fn measured() -> (Geometry, Geometry) {
+    (builtin("nategh-agheli-2009-measured").unwrap(), builtin("nategh-agheli-2009").unwrap())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, .. ProptestConfig::default() })]
+
+    /// The Bézoutian route and the closed form agree on noise-free data to 1e-9 rad, and the
+    /// true angles (or their mirror) are among the candidates, with all 8 roots listed.
+    #[test]
+    fn stage1_routes_agree_and_contain_the_truth(g in arb_geometry(), p in arb_protocol()) {
+        let sim = simulate(&g, &p).unwrap();
+        for (pm, truth) in sim.measurements.pairs.iter().zip(&sim.angles) {
+            let s = stage1_bezoutian(&sim.measurements.home, pm, &Stage1Options::default()).unwrap();
+            prop_assert_eq!(s.roots.iter().map(|r| r.multiplicity).sum::<usize>(), 8);
+            let lin = stage1_linear(&sim.measurements.home, pm).unwrap();
+            let close = |a: &[f64], b: &[f64], sign: f64| a.iter().zip(b).all(|(x, y)| (x - sign * y).abs() < 1e-9);
+            let found = s.candidates().into_iter().find(|c| close(&c.angles, truth, 1.0) || close(&c.angles, truth, -1.0));
+            prop_assert!(found.is_some(), "truth not among candidates");
+            let c = found.unwrap();
+            prop_assert!(lin.iter().any(|l| close(&l.angles, &c.angles, 1.0)), "closed form disagrees");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+
+    /// Noise-free, from a nominal a few mm off, the top candidate is the truth to 1e-8 mm.
+    #[test]
+    fn noise_free_calibration_recovers_random_robots(g in arb_geometry(), p in arb_protocol(), seed in 0u64..1000) {
+        let sim = simulate(&g, &p).unwrap();
+        let nominal = perturbed(&g, 3.0, seed);
+        let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+        let truth = g.in_home_frame().unwrap();
+        let (eb, ep, mx) = point_errors(&cal.best().geometry, &truth, cal.model.identified_legs());
+        prop_assert!(mx < 1e-8, "base {eb:e} platform {ep:e} max {mx:e}");
+        prop_assert!(cal.best().ties_best && cal.ties() >= 2, "the mirror always ties");
+    }
+}
+
+#[test]
+fn noise_free_on_the_builtin_robot_with_every_alternative() {
+    let (truth, nominal) = measured();
+    let sim = simulate(&truth, &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0)).unwrap();
+    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    let t = truth.in_home_frame().unwrap();
+    let (_, _, mx) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
+    assert!(mx < 1e-8, "{mx}");
+    // method.md §3: a second, genuinely different geometry also fits exactly on this robot; with its
+    // mirror images and the radial duals, every exact fit ties
+    let exact: Vec<_> = cal.solutions.iter().map(|&i| &cal.candidates[i]).filter(|c| c.ties_best).collect();
+    assert_eq!(exact.len(), 2, "true robot and the second exact geometry");
+    assert!(exact[1].distance_to_nominal > 20.0 * exact[0].distance_to_nominal);
+    assert_eq!(cal.ties(), 2 * 2 * 32);
+    // all candidates are sorted: ties first by distance to nominal, then the rest by residual
+    for w in cal.candidates.windows(2) {
+        if w[0].ties_best == w[1].ties_best {
+            if w[0].ties_best {
+                assert!(w[0].distance_to_nominal <= w[1].distance_to_nominal);
+            } else {
+                assert!(w[0].rms <= w[1].rms);
+            }
+        } else {
+            assert!(w[0].ties_best);
+        }
+    }
+    // every stage-1 pair lists its 8 roots: home ×4, cyclic ±i, and the mirror pair
+    for s in &cal.stage1 {
+        let kinds: Vec<RootKind> = s.roots.iter().flat_map(|r| std::iter::repeat_n(r.kind, r.multiplicity)).collect();
+        assert_eq!(kinds.len(), 8);
+        assert_eq!(kinds.iter().filter(|k| **k == RootKind::Spurious).count(), 6);
+        assert_eq!(kinds.iter().filter(|k| **k == RootKind::Candidate).count(), 2);
+    }
+}
+
+#[test]
+fn images_fit_exactly_as_well() {
+    let (truth, _) = measured();
+    let sim = simulate(&truth, &paper_protocol([-50.0, -20.0, 25.0, 55.0], Noise::None, 0)).unwrap();
+    let model = LengthModel::new(&sim.measurements);
+    let t = truth.in_home_frame().unwrap();
+    let base = model.residuals(&model.pack(&t, &sim.angles)).amax();
+    assert!(base < 1e-9);
+    for mirror in [false, true] {
+        for mask in [0b00001, 0b10110, 0b11111] {
+            let radial = std::array::from_fn(|j| j > 0 && (mask >> (j - 1)) & 1 == 1);
+            let (g, a) = image(&t, &sim.angles, mirror, radial);
+            let r = model.residuals(&model.pack(&g, &a)).amax();
+            assert!(r < 1e-9, "mirror {mirror} mask {mask:b}: {r}");
+            // and it is a different robot
+            assert!((g.base[3] - t.base[3]).norm() > 1.0 || (g.platform[3] - t.platform[3]).norm() > 1.0 || mask & 0b00100 == 0);
+        }
+    }
+}
+
+#[test]
+fn structured_lm_reaches_the_dense_reference_optimum() {
+    let (truth, nominal) = measured();
+    let sim = simulate(&truth, &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::Uniform { amplitude: 0.001 }, 3)).unwrap();
+    let model = LengthModel::new(&sim.measurements);
+    let nh = nominal.in_home_frame().unwrap();
+    let start = model.pack(&nh, &sim.angles);
+    let a = refine(&model, start.clone(), &Default::default());
+    let b = refine_dense(&model, start, &Default::default());
+    assert!((a.ssr - b.ssr).abs() <= 1e-6 * b.ssr, "{} vs {}", a.ssr, b.ssr);
+    assert!((a.params - b.params).amax() < 1e-4);
+}
+
+/// Per-point RMS error over Monte-Carlo trials and the Cramér–Rao standard deviation at the truth.
+pub struct Efficiency {
+    /// RMS 3-D error of the base points over trials (mm).
+    pub rms_base: f64,
+    /// RMS 3-D error of the platform points (mm).
+    pub rms_platform: f64,
+    /// Cramér–Rao RMS 3-D standard deviation of the base points (mm).
+    pub crb_base: f64,
+    /// Same for the platform points (mm).
+    pub crb_platform: f64,
+}
+
+/// Monte Carlo of the paper's experiment with uniform noise of half-width `amp`.
+pub fn efficiency(truth: &Geometry, nominal: &Geometry, angles: [f64; 4], amp: f64, trials: u64) -> Efficiency {
+    let t = truth.in_home_frame().unwrap();
+    let exact = simulate(truth, &paper_protocol(angles, Noise::None, 0)).unwrap();
+    let model = LengthModel::new(&exact.measurements);
+    let crb = covariance_std(&model, &model.pack(&t, &exact.angles), amp / 3f64.sqrt());
+    let (mut sb, mut sp) = (0.0, 0.0);
+    for seed in 0..trials {
+        let sim = simulate(truth, &paper_protocol(angles, Noise::Uniform { amplitude: amp }, 1000 + seed)).unwrap();
+        let cal = calibrate(nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+        let (eb, ep, _) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
+        sb += eb * eb;
+        sp += ep * ep;
+    }
+    Efficiency {
+        rms_base: (sb / trials as f64).sqrt(),
+        rms_platform: (sp / trials as f64).sqrt(),
+        crb_base: crb.rms_base(),
+        crb_platform: crb.rms_platform(),
+    }
+}
+
+#[test]
+fn estimator_is_efficient_at_one_micrometre() {
+    let (truth, nominal) = measured();
+    let e = efficiency(&truth, &nominal, [-60.0, -25.0, 30.0, 65.0], 0.001, 200);
+    // 200 trials × 5 points: the RMS is known to about ±3 %; an efficient estimator is at 1.0
+    assert!(e.rms_base < 1.15 * e.crb_base, "base {} vs CRB {}", e.rms_base, e.crb_base);
+    assert!(e.rms_platform < 1.15 * e.crb_platform, "platform {} vs CRB {}", e.rms_platform, e.crb_platform);
+    assert!(e.rms_base > 0.8 * e.crb_base, "suspiciously better than the bound");
+}
+
+#[test]
+fn three_poses_per_pair_are_refused_with_the_reason() {
+    let (truth, nominal) = measured();
+    let mut p = paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0);
+    p.pairs[2].motion = Motion::Angles(vec![-0.5, 0.2, 0.7]);
+    let sim = simulate(&truth, &p).unwrap();
+    let e = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap_err();
+    assert!(e.is_invalid_input());
+    assert!(e.to_string().contains("at least 4 poses"), "{e}");
+}
+
+#[test]
+fn three_poses_leave_a_one_parameter_family() {
+    // With N = 3 the single null vector n of Dᵀ gives nᵀ(1 − cos θ) = 0 and nᵀ sin θ = 0: two
+    // equations in three angles. Their Jacobian at the truth has rank 2 of 3 (method.md §2).
+    let (truth, _) = measured();
+    let angles = [-0.6, 0.3, 0.9];
+    let p = Protocol {
+        noise: Noise::None,
+        seed: 0,
+        pairs: vec![ProtocolPair { pair: ClampedPair::new(1, 2).unwrap(), motion: Motion::Angles(angles.to_vec()) }],
+    };
+    let m: Measurements = simulate(&truth, &p).unwrap().measurements;
+    let d = calib_solver::d_matrix(&m.home, &m.pairs[0]);
+    let svd = d.clone().svd(true, false);
+    let u = svd.u.unwrap();
+    // the left null vector: orthogonal to the two leading left singular vectors (3 rows: cross)
+    let mut idx: Vec<usize> = (0..3).collect();
+    idx.sort_by(|a, b| svd.singular_values[*b].total_cmp(&svd.singular_values[*a]));
+    let c0 = Vector3::new(u[(0, idx[0])], u[(1, idx[0])], u[(2, idx[0])]);
+    let c1 = Vector3::new(u[(0, idx[1])], u[(1, idx[1])], u[(2, idx[1])]);
+    let n = c0.cross(&c1);
+    let f = |t: &[f64; 3]| {
+        let p: f64 = (0..3).map(|i| n[i] * (1.0 - t[i].cos())).sum();
+        let q: f64 = (0..3).map(|i| n[i] * t[i].sin()).sum();
+        [p, q]
+    };
+    assert!(f(&angles).iter().all(|v| v.abs() < 1e-9));
+    let mut jac = nalgebra::Matrix2x3::zeros();
+    for c in 0..3 {
+        let h = 1e-6;
+        let mut a = angles;
+        let mut b = angles;
+        a[c] += h;
+        b[c] -= h;
+        let (fa, fb) = (f(&a), f(&b));
+        jac[(0, c)] = (fa[0] - fb[0]) / (2.0 * h);
+        jac[(1, c)] = (fa[1] - fb[1]) / (2.0 * h);
+    }
+    let sv = jac.singular_values();
+    assert_eq!(sv.iter().filter(|s| **s > 1e-8 * sv.max()).count(), 2, "rank 2 of 3: a curve of solutions");
+    // and a point of that curve away from the truth fits D exactly as well: move along the kernel
+    let k = jac.svd(false, true).v_t.unwrap().row(2).transpose();
+    let mut moved = angles;
+    for _ in 0..50 {
+        for c in 0..3 {
+            moved[c] += 1e-3 * k[c];
+        }
+        // project back onto the curve with Gauss–Newton on the two equations
+        for _ in 0..5 {
+            let r = f(&moved);
+            let mut j = nalgebra::Matrix2x3::zeros();
+            for c in 0..3 {
+                let mut a = moved;
+                a[c] += 1e-7;
+                let fa = f(&a);
+                j[(0, c)] = (fa[0] - r[0]) / 1e-7;
+                j[(1, c)] = (fa[1] - r[1]) / 1e-7;
+            }
+            let step = j.pseudo_inverse(1e-14).unwrap() * nalgebra::Vector2::new(r[0], r[1]);
+            for c in 0..3 {
+                moved[c] -= step[c];
+            }
+        }
+    }
+    assert!((moved[0] - angles[0]).abs() > 1e-2, "moved along the family");
+    assert!(f(&moved).iter().all(|v| v.abs() < 1e-9), "still a solution");
+}
+
+#[test]
+fn small_angles_are_ill_conditioned_as_predicted() {
+    // method.md §2: the Cramér–Rao deviation grows steeply as the pose angles shrink
+    let (truth, _) = measured();
+    let t = truth.in_home_frame().unwrap();
+    let crb = |deg: f64| {
+        let sim = simulate(&truth, &paper_protocol([-deg, -deg / 2.5, deg / 2.0, deg], Noise::None, 0)).unwrap();
+        let model = LengthModel::new(&sim.measurements);
+        covariance_std(&model, &model.pack(&t, &sim.angles), 0.001 / 3f64.sqrt()).rms_base()
+    };
+    let (c10, c30, c60) = (crb(10.0), crb(30.0), crb(60.0));
+    assert!(c10 > 20.0 * c30 && c30 > 4.0 * c60, "{c10} {c30} {c60}");
+}
+
+#[test]
+fn user_frames_restore_the_nominal_frames() {
+    let (truth, nominal) = measured();
+    let sim = simulate(&truth, &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0)).unwrap();
+    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    let g = calib_solver::to_user_frames(&cal.best().geometry, &nominal, "calibrated").unwrap();
+    // the calibrated robot reproduces the home lengths of legs 2..6 and every pose length
+    let home = g.home_lengths();
+    for j in 1..6 {
+        assert!((home[j] - sim.measurements.home[j]).abs() < 1e-8);
+    }
+    for (pm, angles) in sim.measurements.pairs.iter().zip(&sim.angles) {
+        for (row, th) in pm.poses.iter().zip(angles) {
+            let l = g.pair_leg_lengths(pm.pair, *th);
+            for j in pm.pair.free_legs() {
+                assert!((l[j] - row[j]).abs() < 1e-8);
+            }
+        }
+    }
+    // and its points sit where the true robot's do, up to the fit of frames (a few mm of design error)
+    for j in 1..6 {
+        assert!((g.base()[j] - truth.base()[j]).norm() < 10.0);
+        assert!((g.platform()[j] - truth.platform()[j]).norm() < 10.0);
+    }
+    assert!(matches!(cal.best().origin, Origin::Branch(_) | Origin::Nominal));
+}
