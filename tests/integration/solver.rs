@@ -57,7 +57,11 @@ proptest! {
             let found = s.candidates().into_iter().find(|c| close(&c.angles, truth, 1.0) || close(&c.angles, truth, -1.0));
             prop_assert!(found.is_some(), "truth not among candidates");
             let c = found.unwrap();
-            prop_assert!(lin.iter().any(|l| close(&l.angles, &c.angles, 1.0)), "closed form disagrees");
+            let diff = lin
+                .iter()
+                .map(|l| l.angles.iter().zip(&c.angles).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
+                .fold(f64::INFINITY, f64::min);
+            prop_assert!(diff < 1e-9, "closed form disagrees by {diff:e} rad (sv {:?})", s.singular_values);
         }
     }
 }
@@ -242,7 +246,9 @@ fn three_poses_leave_a_one_parameter_family() {
     let sv = jac.singular_values();
     assert_eq!(sv.iter().filter(|s| **s > 1e-8 * sv.max()).count(), 2, "rank 2 of 3: a curve of solutions");
     // and a point of that curve away from the truth fits D exactly as well: move along the kernel
-    let k = jac.svd(false, true).v_t.unwrap().row(2).transpose();
+    // kernel of the 2×3 Jacobian: the cross product of its rows
+    let k = Vector3::new(jac[(0, 0)], jac[(0, 1)], jac[(0, 2)]).cross(&Vector3::new(jac[(1, 0)], jac[(1, 1)], jac[(1, 2)]));
+    let k = k / k.norm();
     let mut moved = angles;
     for _ in 0..50 {
         for c in 0..3 {

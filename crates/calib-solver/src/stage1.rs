@@ -158,7 +158,29 @@ fn leading_left(d: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>), String> {
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|a, b| svd.singular_values[*b].total_cmp(&svd.singular_values[*a]));
     let sv: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
-    let u2 = DMatrix::from_fn(d.nrows(), 2, |r, c| u[(r, order[c])]);
+    let mut u2 = DMatrix::from_fn(d.nrows(), 2, |r, c| u[(r, order[c])]);
+    // nalgebra's SVD leaves the leading vectors of this nearly rank-2 matrix accurate only to
+    // about 1e-7 (its iteration stops on the cluster of near-zero singular values); two steps of
+    // orthogonal iteration U₂ ← orth(D Dᵀ U₂) shrink the error by (σ₃/σ₂)² each, to rounding.
+    for _ in 0..2 {
+        let w = d * (d.transpose() * &u2);
+        let mut c0 = w.column(0).clone_owned();
+        let n0 = c0.norm();
+        if n0 == 0.0 {
+            break;
+        }
+        c0 /= n0;
+        let mut c1 = w.column(1).clone_owned();
+        c1 -= &c0 * c0.dot(&c1);
+        c1 -= &c0 * c0.dot(&c1);
+        let n1 = c1.norm();
+        if n1 == 0.0 {
+            break;
+        }
+        c1 /= n1;
+        u2.set_column(0, &c0);
+        u2.set_column(1, &c1);
+    }
     Ok((u2, sv))
 }
 
@@ -474,15 +496,19 @@ pub fn stage1_linear(home: &[f64; 6], pm: &PairMeasurements) -> Result<[PairSolu
             _ => -2.0 * b,
         }
     });
-    // null vector: eigenvector of MᵀM for its smallest eigenvalue
-    let eig = (m.transpose() * &m).symmetric_eigen();
-    let (imin, _) = eig
-        .eigenvalues
+    // null vector: right singular vector of the smallest singular value (M padded with zero rows
+    // to at least 5, so that the SVD returns a full V; forming MᵀM would square the conditioning)
+    let rows = n.max(5);
+    let padded = DMatrix::from_fn(rows, 5, |i, c| if i < n { m[(i, c)] } else { 0.0 });
+    let svd = padded.svd(false, true);
+    let vt = svd.v_t.ok_or_else(|| degenerate("SVD failed"))?;
+    let (imin, _) = svd
+        .singular_values
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.total_cmp(b.1))
         .ok_or_else(|| degenerate("empty system"))?;
-    let z = eig.eigenvectors.column(imin);
+    let z = vt.row(imin).transpose();
     let s = Matrix2::new(z[0], z[1], z[1], z[2]);
     let g = Vector2::new(z[3], z[4]);
     let sinv = s.try_inverse().ok_or_else(|| degenerate("the circle fit is singular (S not invertible)"))?;
@@ -493,13 +519,20 @@ pub fn stage1_linear(home: &[f64; 6], pm: &PairMeasurements) -> Result<[PairSolu
     let mu = 1.0 / scale;
     let s = s * mu;
     let g = g * mu;
-    let r = s - g * g.transpose();
-    // rank-1 PSD: g2 g2ᵀ; take the better-conditioned column
-    let (j, diag) = if r[(0, 0)] >= r[(1, 1)] { (0, r[(0, 0)]) } else { (1, r[(1, 1)]) };
-    if diag <= 0.0 {
+    // S − g gᵀ = g₂ g₂ᵀ has null vector w = S⁻¹g (because gᵀS⁻¹g = 1), so g₂ ⟂ w; its length
+    // follows from det S = (g × g₂)², which avoids the cancellation of forming S − g gᵀ
+    let w = sinv * g / mu;
+    let dir = Vector2::new(-w.y, w.x);
+    if dir.norm() == 0.0 {
+        return Err(degenerate("the circle fit is degenerate (S⁻¹g = 0)"));
+    }
+    let dir = dir / dir.norm();
+    let det = s.determinant();
+    let cross = (g.x * dir.y - g.y * dir.x).abs();
+    if det <= 0.0 || cross == 0.0 {
         return Err(degenerate("no real solution of the circle fit (S − g gᵀ is not positive)"));
     }
-    let g2 = r.column(j) / diag.sqrt();
+    let g2 = dir * (det.sqrt() / cross);
     let solve = |sign: f64| -> Result<PairSolution, SolveError> {
         let gm = Matrix2::new(g.x, sign * g2[0], g.y, sign * g2[1]);
         let f = &u2 * gm;
