@@ -54,6 +54,14 @@ pub enum CliError {
     /// Standard output could not be written.
     #[error("cannot write to standard output: {0}")]
     Stdout(#[source] io::Error),
+    /// The solver refused the data (invalid for calibration: exit 2) or found no solution (exit 1).
+    #[error("{path}: {source}")]
+    Solve {
+        /// The measurement file.
+        path: String,
+        /// What the solver said.
+        source: calib_solver::SolveError,
+    },
     /// The input was valid but no result could be produced; the reason says why.
     #[error("no solution: {reason}")]
     NoSolution {
@@ -75,6 +83,13 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::NoSolution { .. } => EXIT_NO_SOLUTION,
+            CliError::Solve { source, .. } => {
+                if source.is_invalid_input() {
+                    EXIT_INVALID
+                } else {
+                    EXIT_NO_SOLUTION
+                }
+            }
             CliError::Usage(_)
             | CliError::Input { .. }
             | CliError::Inconsistent { .. }

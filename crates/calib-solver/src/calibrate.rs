@@ -469,7 +469,9 @@ pub fn calibrate(
         let c = make_candidate(&model, &nominal_h, g, angles, params, origin, r.termination);
         match candidates.iter().position(|x| max_diff(&x.geometry, &c.geometry, identified) < opts.dedup_mm) {
             Some(i) => {
-                if c.rms < candidates[i].rms {
+                // the same solution from two starts: keep the earlier (branches come before the
+                // nominal start) unless the later fits clearly better
+                if c.rms < 0.999 * candidates[i].rms {
                     candidates[i] = c;
                 }
             }

@@ -131,10 +131,13 @@ pub enum ModelError {
         problem: String,
     },
     /// A required key is missing.
-    #[error("missing key `{key}`")]
+    #[error("missing key `{key}`{}", hint_suffix(.hint))]
     MissingKey {
-        /// Path of the key.
+        /// Path of the key, e.g. `pair[0].angles` (only the path: never prose).
         key: String,
+        /// What the key is for or what to write instead, if there is more to say than its name
+        /// (e.g. "give the pose angles in degrees, or `driven` and `lengths`").
+        hint: Option<String>,
     },
     /// Unknown built-in robot name.
     #[error("unknown built-in robot `{name}` (known: {known})")]
@@ -146,7 +149,34 @@ pub enum ModelError {
     },
 }
 
+fn hint_suffix(hint: &Option<String>) -> String {
+    hint.as_ref().map(|h| format!(": {h}")).unwrap_or_default()
+}
+
 impl ModelError {
+    /// A [`ModelError::MissingKey`] at `key`, without a hint.
+    pub fn missing(key: impl Into<String>) -> ModelError {
+        ModelError::MissingKey { key: key.into(), hint: None }
+    }
+
+    /// A [`ModelError::MissingKey`] at `key` with an explanation.
+    pub fn missing_with_hint(key: impl Into<String>, hint: impl Into<String>) -> ModelError {
+        ModelError::MissingKey { key: key.into(), hint: Some(hint.into()) }
+    }
+
+    /// The key path this error is about, if it is about a key of a file.
+    ///
+    /// ```
+    /// let e = platform_model::ModelError::missing("home.position");
+    /// assert_eq!(e.key(), Some("home.position"));
+    /// ```
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            ModelError::InvalidKey { key, .. } | ModelError::MissingKey { key, .. } => Some(key),
+            _ => None,
+        }
+    }
+
     /// Wraps a validation error with the key path it came from.
     pub fn at_key(self, key: impl Into<String>) -> ModelError {
         match self {

@@ -7,7 +7,9 @@ use std::io::Write;
 use crate::args::Command;
 use crate::error::CliError;
 
+pub mod calibrate;
 pub mod robots;
+pub mod roots;
 pub mod simulate;
 
 /// Runs one subcommand.
@@ -15,5 +17,7 @@ pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> 
     match command {
         Command::Robots(args) => robots::run(args, out),
         Command::Simulate(args) => simulate::run(args, out),
+        Command::Calibrate(args) => calibrate::run(args, out),
+        Command::Roots(args) => roots::run(args, out),
     }
 }
