@@ -7,8 +7,9 @@ use platform_model::strategies::{arb_angles, arb_geometry, arb_protocol};
 use platform_model::{
     ClampedPair, Geometry, HomeFrame, MeasurementChecks, ModelError, Motion, Noise, Pose, Protocol,
     ProtocolPair, SymmetricHexapod, builtin, load_robot, parse_measurements,
-    parse_measurements_with, parse_protocol, parse_robot, read_file, rodrigues, simulate,
-    write_measurements, write_protocol, write_robot,
+    parse_measurements_with, parse_measurements_with_warnings, parse_protocol,
+    parse_protocol_with_warnings, parse_robot, parse_robot_with_warnings, read_file, rodrigues,
+    simulate, write_measurements, write_protocol, write_robot,
 };
 use proptest::prelude::*;
 
@@ -159,35 +160,59 @@ proptest! {
             pair: ClampedPair::new(4, 1).unwrap(),
             motion: Motion::Driven { leg: 2, lengths, hints },
         });
+        // Angles are radians in memory and degrees in the file. Every angle here is the
+        // to_radians() of an f64 degree value (as every angle read from a file is), so even the
+        // angles come back bit-identical (-6° used to come back 1 ulp off).
         let back = parse_protocol(&write_protocol(&protocol, &["comment"])).unwrap();
-        prop_assert_eq!(back.noise, protocol.noise);
-        prop_assert_eq!(back.seed, protocol.seed);
-        prop_assert_eq!(back.pairs.len(), protocol.pairs.len());
-        // Angles are radians in memory and degrees in the file: radians -> degrees -> radians can
-        // be off by an ulp (e.g. -6° gives -0.1047197551196598 back as -0.10471975511965978), so
-        // angles are compared to a few ulps; everything else must be bit-identical.
-        let close = |a: &[f64], b: &[f64]| {
-            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 4.0 * f64::EPSILON * x.abs().max(y.abs()))
+        prop_assert_eq!(&back, &protocol);
+        // and writing what was read gives the same file
+        prop_assert_eq!(write_protocol(&back, &["comment"]), write_protocol(&protocol, &["comment"]));
+    }
+
+    #[test]
+    fn protocol_angles_round_trip_bit_exactly_when_they_come_from_degrees(
+        degrees in prop::collection::vec(prop_oneof![-180.0..180.0f64, (-180i32..=180).prop_map(f64::from)], 1..8),
+    ) {
+        let mut degrees = degrees;
+        degrees.retain(|d| d.abs() >= 1e-3);
+        degrees.sort_by(f64::total_cmp);
+        degrees.dedup_by(|a, b| (*a - *b).abs() < 1e-3 || (a.abs() == 180.0 && b.abs() == 180.0));
+        prop_assume!(!degrees.is_empty());
+        let text = format!("[[pair]]\nclamped = [2, 5]\nangles = {degrees:?}\n");
+        let p = parse_protocol(&text).unwrap();
+        let back = parse_protocol(&write_protocol(&p, &[])).unwrap();
+        prop_assert_eq!(&back, &p);
+    }
+
+    #[test]
+    fn arbitrary_radians_come_back_within_one_ulp(theta in -3.14..3.14f64) {
+        prop_assume!(theta.abs() > 1e-6);
+        let p = Protocol {
+            noise: Noise::None,
+            seed: 0,
+            pairs: vec![ProtocolPair { pair: ClampedPair::new(1, 2).unwrap(), motion: Motion::Angles(vec![theta]) }],
         };
-        for (b, p) in back.pairs.iter().zip(&protocol.pairs) {
-            prop_assert_eq!(b.pair, p.pair);
-            match (&b.motion, &p.motion) {
-                (Motion::Angles(x), Motion::Angles(y)) => prop_assert!(close(x, y), "{x:?} vs {y:?}"),
-                (
-                    Motion::Driven { leg: l1, lengths: x, hints: h1 },
-                    Motion::Driven { leg: l2, lengths: y, hints: h2 },
-                ) => {
-                    prop_assert_eq!(l1, l2);
-                    prop_assert_eq!(x, y);
-                    prop_assert_eq!(h1.is_some(), h2.is_some());
-                    if let (Some(h1), Some(h2)) = (h1, h2) {
-                        prop_assert!(close(h1, h2), "{h1:?} vs {h2:?}");
-                    }
-                }
-                (x, y) => prop_assert!(false, "motion kind changed: {x:?} vs {y:?}"),
-            }
+        let back = parse_protocol(&write_protocol(&p, &[])).unwrap();
+        let Motion::Angles(a) = &back.pairs[0].motion else { panic!("motion kind changed") };
+        let ulps = (a[0].to_bits() as i64 - theta.to_bits() as i64).abs();
+        prop_assert!(ulps <= 1, "{theta:?} came back as {:?} ({ulps} ulps)", a[0]);
+        // exact whenever some f64 degree value maps to theta
+        let d = theta.to_degrees();
+        let representable = (-8i64..=8).any(|k| f64::from_bits((d.to_bits() as i64 + k) as u64).to_radians() == theta);
+        if representable {
+            prop_assert_eq!(a[0].to_bits(), theta.to_bits());
         }
     }
+}
+
+#[test]
+fn the_angle_that_used_to_lose_an_ulp_round_trips_and_is_written_as_typed() {
+    let p = parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [-6.0, 20, 45.5]\n").unwrap();
+    let text = write_protocol(&p, &[]);
+    assert!(text.contains("angles = [-6.0, 20.0, 45.5]"), "{text}");
+    assert_eq!(parse_protocol(&text).unwrap(), p);
+    let p = parse_protocol("[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0]\nangles = [-6]\n").unwrap();
+    assert_eq!(parse_protocol(&write_protocol(&p, &[])).unwrap(), p);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -262,12 +287,23 @@ fn assert_invalid_key(e: ModelError, key: &str, fragment: &str) {
 
 #[track_caller]
 fn assert_missing_key(e: ModelError, key: &str) {
-    assert_eq!(
-        e,
-        ModelError::MissingKey {
-            key: key.to_string()
-        }
+    assert!(
+        matches!(&e, ModelError::MissingKey { key: k, .. } if k == key),
+        "expected MissingKey at `{key}`, got {e:?}"
     );
+}
+
+/// Asserts a `MissingKey` error at exactly `key` whose hint contains `fragment`.
+#[track_caller]
+fn assert_missing_key_hint(e: ModelError, key: &str, fragment: &str) {
+    match &e {
+        ModelError::MissingKey { key: k, hint: Some(h) } => {
+            assert_eq!(k, key, "{e}");
+            assert!(h.contains(fragment), "{e}");
+            assert!(e.to_string().starts_with(&format!("missing key `{key}`: ")), "{e}");
+        }
+        other => panic!("expected MissingKey at `{key}` with a hint, got {other:?}"),
+    }
 }
 
 #[test]
@@ -525,11 +561,11 @@ fn unreachable_driven_length() {
             "{e:?}"
         );
     }
-    // in a protocol, simulation names the pair
+    // in a protocol, simulation names the length
     let protocol = parse_protocol(&PROTOCOL.replace("610.0]", &format!("{}]", max + 1.0))).unwrap();
     assert_invalid_key(
         simulate(&g, &protocol).unwrap_err(),
-        "pair[0]",
+        "pair[0].lengths[1]",
         "leg 4 cannot reach",
     );
 }
@@ -745,11 +781,19 @@ fn invalid_key_identical_poses() {
         "pair[0].poses[1]",
         "identical to pose 0",
     );
+    // identical pose measurements are still recognised when written by hand
     let g = hexapod();
-    let p = parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [10.0, 20.0, 10.0]\n").unwrap();
-    let text = write_measurements(&simulate(&g, &p).unwrap().measurements, &[]);
+    let pair = ClampedPair::new(1, 2).unwrap();
+    let m = platform_model::Measurements {
+        home: g.home_lengths(),
+        pairs: vec![platform_model::PairMeasurements {
+            pair,
+            driven: None,
+            poses: [0.2, 0.4, 0.2].iter().map(|t| g.pair_leg_lengths(pair, *t)).collect(),
+        }],
+    };
     assert_invalid_key(
-        parse_measurements(&text).unwrap_err(),
+        parse_measurements(&write_measurements(&m, &[])).unwrap_err(),
         "pair[0].poses[2]",
         "identical to pose 0",
     );
@@ -828,34 +872,261 @@ fn missing_keys() {
         ),
         "pair[0].poses",
     );
-    assert_missing_key(
+    // the key is the real path; the explanation is in the hint
+    assert_missing_key_hint(
         parse_measurements("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]").unwrap_err(),
-        "pair (at least one [[pair]] block)",
+        "pair",
+        "at least one [[pair]] block",
     );
-    assert_missing_key(
+    assert_missing_key_hint(
+        parse_measurements("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]\npair = []").unwrap_err(),
+        "pair",
+        "at least one [[pair]] block",
+    );
+    assert_missing_key_hint(
         protocol_err("lengths = [600.0, 610.0]", ""),
         "pair[0].lengths",
+        "`driven` needs the commanded `lengths`",
     );
-    assert_missing_key(protocol_err("driven = 4", ""), "pair[0].driven");
-    assert_missing_key(
+    assert_missing_key_hint(protocol_err("driven = 4", ""), "pair[0].driven", "`lengths` needs `driven`");
+    assert_missing_key_hint(
         protocol_err("driven = 4\nlengths = [600.0, 610.0]", ""),
-        "pair[0].angles (or driven and lengths)",
+        "pair[0].angles",
+        "or `driven` and `lengths`",
     );
-    assert_missing_key(
-        protocol_err("amplitude = 0.001", "sigma = 0.001"),
+    assert_missing_key_hint(
+        protocol_err(", amplitude = 0.001", ""),
         "noise.amplitude",
+        "kind = \"uniform\" needs the half-width",
     );
-    assert_missing_key(
-        protocol_err(
-            "kind = \"uniform\", amplitude",
-            "kind = \"gaussian\", amplitude",
-        ),
+    assert_missing_key_hint(
+        protocol_err("kind = \"uniform\", amplitude = 0.001", "kind = \"gaussian\""),
         "noise.sigma",
+        "standard deviation",
     );
-    assert_missing_key(
+    assert_missing_key_hint(parse_protocol("seed = 3").unwrap_err(), "pair", "at least one [[pair]] block");
+    // no key path contains prose
+    for e in [
         parse_protocol("seed = 3").unwrap_err(),
-        "pair (at least one [[pair]] block)",
+        protocol_err("driven = 4\nlengths = [600.0, 610.0]", ""),
+        parse_measurements("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]").unwrap_err(),
+    ] {
+        let key = e.key().unwrap();
+        assert!(!key.contains(' ') && !key.contains('('), "{key}");
+    }
+}
+
+#[test]
+fn noise_parameters_must_match_their_kind() {
+    assert_invalid_key(
+        protocol_err("kind = \"uniform\"", "kind = \"none\""),
+        "noise.amplitude",
+        "`amplitude` is not used with kind = \"none\"",
     );
+    assert_invalid_key(
+        protocol_err("kind = \"uniform\", amplitude = 0.001", "kind = \"none\", sigma = 0.001"),
+        "noise.sigma",
+        "`sigma` is not used with kind = \"none\"",
+    );
+    assert_invalid_key(
+        protocol_err("kind = \"uniform\", amplitude = 0.001", "amplitude = 0.001"),
+        "noise.amplitude",
+        "not used with no `kind`",
+    );
+    assert_invalid_key(
+        protocol_err("amplitude = 0.001", "sigma = 0.001"),
+        "noise.sigma",
+        "`sigma` is not used with kind = \"uniform\": Gaussian noise of standard deviation sigma needs kind = \"gaussian\"",
+    );
+    assert_invalid_key(
+        protocol_err("amplitude = 0.001", "amplitude = 0.001, sigma = 0.002"),
+        "noise.sigma",
+        "not used with kind = \"uniform\"",
+    );
+    assert_invalid_key(
+        protocol_err("kind = \"uniform\", amplitude = 0.001", "kind = \"gaussian\", sigma = 0.001, amplitude = 0.001"),
+        "noise.amplitude",
+        "`amplitude` is not used with kind = \"gaussian\"",
+    );
+    // the right combinations are accepted
+    for (from, to, noise) in [
+        ("kind = \"uniform\", amplitude = 0.001", "kind = \"none\"", Noise::None),
+        ("kind = \"uniform\", amplitude = 0.001", "kind = \"gaussian\", sigma = 0.5", Noise::Gaussian { sigma: 0.5 }),
+        ("amplitude = 0.001", "amplitude = 0.25", Noise::Uniform { amplitude: 0.25 }),
+    ] {
+        assert_eq!(parse_protocol(&PROTOCOL.replace(from, to)).unwrap().noise, noise);
+    }
+}
+
+#[test]
+fn zero_and_repeated_angles_are_refused_in_protocols() {
+    let angles = |a: &str| parse_protocol(&format!("[[pair]]\nclamped = [1, 2]\nangles = {a}\n"));
+    assert_invalid_key(angles("[-40.0, 0.0, 20.0]").unwrap_err(), "pair[0].angles[1]", "home pose");
+    assert_invalid_key(angles("[-40.0, -0.0]").unwrap_err(), "pair[0].angles[1]", "home pose");
+    assert_invalid_key(angles("[5e-7, 20.0]").unwrap_err(), "pair[0].angles[0]", "home pose");
+    assert_invalid_key(
+        angles("[10.0, 20.0, 10.0]").unwrap_err(),
+        "pair[0].angles[2]",
+        "the same pose as pair[0].angles[0] = 10°",
+    );
+    assert_invalid_key(angles("[10.0, 10.0000005]").unwrap_err(), "pair[0].angles[1]", "same pose");
+    // a half turn either way is one pose
+    assert_invalid_key(angles("[180.0, 20.0, -180.0]").unwrap_err(), "pair[0].angles[2]", "modulo 360");
+    // just outside the tolerance is fine, and so is the same angle in another pair
+    angles("[2e-6, 10.0, 10.000002]").unwrap();
+    parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [10]\n[[pair]]\nclamped = [1, 3]\nangles = [10]\n").unwrap();
+    // as hints of driven lengths, angles are not poses: 0 means "the angle nearer home"
+    parse_protocol("[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0, 610.0]\nangles = [0.0, 0.0]\n").unwrap();
+}
+
+#[test]
+fn zero_and_repeated_poses_are_refused_by_simulate() {
+    let g = hexapod();
+    let pair = ClampedPair::new(1, 3).unwrap();
+    let home = g.home_lengths()[3];
+    let l = g.pair_leg_lengths(pair, 0.3)[3];
+    let driven = |lengths: Vec<f64>, hints: Option<Vec<f64>>| Protocol {
+        noise: Noise::Uniform { amplitude: 0.001 },
+        seed: 1,
+        pairs: vec![ProtocolPair { pair, motion: Motion::Driven { leg: 3, lengths, hints } }],
+    };
+    // the home length resolves to the home pose (the smaller |θ| of its two angles)
+    assert_invalid_key(
+        simulate(&g, &driven(vec![l, home], None)).unwrap_err(),
+        "pair[0].lengths[1]",
+        "of leg 4 gives the angle",
+    );
+    // the same length twice, or two lengths resolving to the same angle
+    let e = simulate(&g, &driven(vec![l, 600.0, l], None)).unwrap_err();
+    assert_invalid_key(e, "pair[0].lengths[2]", "the same pose as pair[0].lengths[0]");
+    // the home length with a hint towards its other angle is a valid pose
+    let [t1, t2] = g.driven_angles(pair, 3, home).unwrap();
+    let far = if t1.abs() > t2.abs() { t1 } else { t2 };
+    assert!(far.abs() > 0.01, "{t1} {t2}");
+    let sim = simulate(&g, &driven(vec![l, home], Some(vec![0.3, far]))).unwrap();
+    let text = write_measurements(&sim.measurements, &[]);
+    parse_measurements(&text).unwrap();
+    // angles built in code are checked too
+    let angles = |a: Vec<f64>| Protocol {
+        noise: Noise::None,
+        seed: 0,
+        pairs: vec![ProtocolPair { pair, motion: Motion::Angles(vec![0.5]) }, ProtocolPair { pair, motion: Motion::Angles(a) }],
+    };
+    assert_invalid_key(simulate(&g, &angles(vec![0.2, 0.0])).unwrap_err(), "pair[1].angles[1]", "home pose");
+    assert_invalid_key(
+        simulate(&g, &angles(vec![0.2, 0.2 + 1e-10])).unwrap_err(),
+        "pair[1].angles[1]",
+        "the same pose as pair[1].angles[0]",
+    );
+    assert_invalid_key(
+        simulate(&g, &angles(vec![0.2, 0.2 + std::f64::consts::TAU])).unwrap_err(),
+        "pair[1].angles[1]",
+        "same pose",
+    );
+    simulate(&g, &angles(vec![0.2, 0.3])).unwrap();
+}
+
+#[test]
+fn out_of_stroke_errors_name_the_pose_key() {
+    let g = hexapod();
+    let home = g.home_lengths()[0];
+    let g = g.with_stroke([home - 5.0, home + 5.0]).unwrap();
+    let p = parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [0.5, -40.0]\n").unwrap();
+    assert_invalid_key(simulate(&g, &p).unwrap_err(), "pair[0].angles[1]", "outside the stroke");
+    let pair = ClampedPair::new(1, 3).unwrap();
+    let within = g.pair_leg_lengths(pair, 0.01)[3];
+    let outside = g.pair_leg_lengths(pair, 0.7)[3];
+    let text = format!("[[pair]]\nclamped = [1, 2]\nangles = [1.0]\n[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [{within:?}, {outside:?}]\nangles = [0.5, 40]\n");
+    let p = parse_protocol(&text).unwrap();
+    assert_invalid_key(simulate(&g, &p).unwrap_err(), "pair[1].lengths[1]", "outside the stroke");
+}
+
+const TYPO_ROBOT: &str = r#"
+name = "flat"
+nmae = "typo"
+base = [[300,0,0],[150,260,0],[-150,260,0],[-300,0,0],[-150,-260,0],[150,-260,0]]
+platform = [[100,50,0],[-10,110,0],[-90,60,0],[-90,-60,0],[-10,-110,0],[100,-50,0]]
+[home]
+position = [0, 0, 500]
+rotaton = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+[limit]
+leg_length = [100.0, 900.0]
+"#;
+
+#[test]
+fn unknown_keys_are_warnings_naming_path_and_known_keys() {
+    let (g, warnings) = parse_robot_with_warnings(TYPO_ROBOT).unwrap();
+    assert_eq!(g, parse_robot(TYPO_ROBOT).unwrap());
+    assert_eq!(g.stroke(), None, "[limit] is not [limits]");
+    assert_eq!(
+        warnings,
+        [
+            "unknown key `home.rotaton` ignored (known: position, rotation)",
+            "unknown key `limit` ignored (known: name, units, base, platform, home, limits)",
+            "unknown key `nmae` ignored (known: name, units, base, platform, home, limits)",
+        ]
+    );
+    let robot = format!("{ROBOT}
+[limits]
+leg_length = [100.0, 900.0]
+stroke = 3
+");
+    assert_eq!(
+        parse_robot_with_warnings(&robot).unwrap().1,
+        ["unknown key `limits.stroke` ignored (known: leg_length)"]
+    );
+
+    let text = format!("{MEASUREMENTS}comment = \"x\"\n[[pair]]\nclamped = [1, 3]\nposes = [[600.0, 611.0, 602.0, 613.0, 614.0, 615.0]]\npose = 1\n");
+    let (m, warnings) = parse_measurements_with_warnings(&text, &MeasurementChecks::default()).unwrap();
+    assert_eq!(m, parse_measurements(&text).unwrap());
+    assert_eq!(
+        warnings,
+        [
+            "unknown key `pair[0].comment` ignored (known: clamped, driven, poses)",
+            "unknown key `pair[1].pose` ignored (known: clamped, driven, poses)",
+        ]
+    );
+    let text = MEASUREMENTS.replace("units", "unit");
+    assert_eq!(
+        parse_measurements_with_warnings(&text, &MeasurementChecks::default()).unwrap().1,
+        ["unknown key `unit` ignored (known: units, home, pair)"]
+    );
+
+    let text = PROTOCOL.replace("noise = { kind = \"uniform\", amplitude = 0.001 }", "nosie = { kind = \"uniform\", amplitude = 0.001 }\nnoise = { kind = \"uniform\", amplitude = 0.001, sigam = 2 }");
+    let (p, warnings) = parse_protocol_with_warnings(&format!("{text}lenghts = [1.0]\n")).unwrap();
+    assert_eq!(p.noise, Noise::Uniform { amplitude: 0.001 });
+    assert_eq!(
+        warnings,
+        [
+            "unknown key `noise.sigam` ignored (known: kind, amplitude, sigma)",
+            "unknown key `nosie` ignored (known: noise, seed, pair)",
+            "unknown key `pair[0].lenghts` ignored (known: clamped, angles, driven, lengths)",
+        ]
+    );
+    // errors still win over warnings
+    assert!(parse_protocol_with_warnings("nosie = 1\nseed = -1\n[[pair]]\nclamped = [1, 2]\nangles = [3]\n").is_err());
+}
+
+#[test]
+fn known_files_give_no_warnings() {
+    assert_eq!(parse_robot_with_warnings(ROBOT).unwrap().1, Vec::<String>::new());
+    assert_eq!(parse_protocol_with_warnings(PROTOCOL).unwrap().1, Vec::<String>::new());
+    let checks = MeasurementChecks::default();
+    assert_eq!(parse_measurements_with_warnings(MEASUREMENTS, &checks).unwrap().1, Vec::<String>::new());
+    // everything the writers write is known
+    let g = builtin("nategh-agheli-2009-measured").unwrap().with_stroke([400.0, 800.0]).unwrap();
+    assert_eq!(parse_robot_with_warnings(&write_robot(&g, &["c"])).unwrap().1, Vec::<String>::new());
+    let p = parse_protocol("noise = { kind = \"gaussian\", sigma = 0.001 }\nseed = 2\n[[pair]]\nclamped = [1, 2]\nangles = [-40, 20]\n[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0, 610.0]\nangles = [-10, 10]\n").unwrap();
+    assert_eq!(parse_protocol_with_warnings(&write_protocol(&p, &["c"])).unwrap().1, Vec::<String>::new());
+    let m = simulate(&g, &p).unwrap().measurements;
+    assert_eq!(parse_measurements_with_warnings(&write_measurements(&m, &["c"]), &checks).unwrap().1, Vec::<String>::new());
+    // and so is every good file of the corpus
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/good");
+    for name in ["robot.toml", "robot-stroke.toml"] {
+        assert_eq!(parse_robot_with_warnings(&read_file(data.join(name).to_str().unwrap()).unwrap()).unwrap().1, Vec::<String>::new(), "{name}");
+    }
+    assert_eq!(parse_protocol_with_warnings(&read_file(data.join("protocol.toml").to_str().unwrap()).unwrap()).unwrap().1, Vec::<String>::new());
+    assert_eq!(parse_measurements_with_warnings(&read_file(data.join("measurements.toml").to_str().unwrap()).unwrap(), &checks).unwrap().1, Vec::<String>::new());
 }
 
 #[test]

@@ -33,6 +33,88 @@ pub enum Command {
     Calibrate(CalibrateArgs),
     /// List every algebraic root branch of stage 1, pair by pair.
     Roots(RootsArgs),
+    /// Design the experiment: reachable angles, recommended poses, lengths to command, predicted accuracy.
+    Plan(PlanArgs),
+    /// Reproduce the paper's experiment on the built-in robot (no arguments needed).
+    Demo(DemoArgs),
+    /// Monte-Carlo accuracy study over noise levels: CSV of every trial and an SVG plot.
+    Study(StudyArgs),
+}
+
+/// Arguments of `gough-calib plan`.
+#[derive(Debug, clap::Args)]
+pub struct PlanArgs {
+    /// The nominal (design) robot: a robot file or `builtin:NAME`.
+    #[arg(long, value_name = "ROBOT")]
+    pub nominal: String,
+    /// Half-width of the uniform length noise (mm).
+    #[arg(long, value_name = "MM", default_value_t = 0.001)]
+    pub noise: f64,
+    /// Leg stroke `MIN,MAX` (mm); default: the nominal's `[limits]`.
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',', num_args = 2)]
+    pub stroke: Option<Vec<f64>>,
+    /// Without a stroke, keep angles within ±this (degrees).
+    #[arg(long, value_name = "DEG", default_value_t = 60.0)]
+    pub max_angle: f64,
+    /// Clamped pairs as `1-2,1-3,...` (default 1-2,1-3,1-4,1-5).
+    #[arg(long, value_name = "PAIRS", value_delimiter = ',')]
+    pub pairs: Option<Vec<String>>,
+    /// Poses per pair (at least 4).
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub poses: usize,
+    /// Print JSON instead of the report.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the plan as a protocol file for `simulate` (noise as given, seed 1).
+    #[arg(short = 'o', long = "output", value_name = "PROTOCOL")]
+    pub output: Option<PathBuf>,
+}
+
+/// Arguments of `gough-calib demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Monte-Carlo trials for the noisy case.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub trials: u64,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `gough-calib study`.
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// The true robot (default: the built-in measured robot).
+    #[arg(long, value_name = "ROBOT", default_value = "builtin:nategh-agheli-2009-measured")]
+    pub truth: String,
+    /// The nominal robot (default: the built-in nominal).
+    #[arg(long, value_name = "ROBOT", default_value = "builtin:nategh-agheli-2009")]
+    pub nominal: String,
+    /// A protocol file for the poses (its noise is replaced by each studied level); default: the
+    /// paper's pairs (1,2)..(1,5) at −60, −25, 30, 65 degrees.
+    #[arg(long, value_name = "PROTOCOL")]
+    pub protocol: Option<PathBuf>,
+    /// Uniform noise half-widths to study (mm), comma-separated.
+    #[arg(long, value_name = "MM,...", value_delimiter = ',', default_value = "0.0001,0.0003,0.001,0.003,0.01")]
+    pub noise: Vec<f64>,
+    /// Trials per noise level.
+    #[arg(long, value_name = "N", default_value_t = 100)]
+    pub trials: u64,
+    /// Seed of the first trial.
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    pub seed: u64,
+    /// CSV of every trial.
+    #[arg(long, value_name = "CSV", default_value = "study.csv")]
+    pub csv: PathBuf,
+    /// SVG plot of error against noise with the Cramér–Rao line.
+    #[arg(long, value_name = "SVG", default_value = "study.svg")]
+    pub svg: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// No progress bar even on a terminal.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Arguments of `gough-calib calibrate`.

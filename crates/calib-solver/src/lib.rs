@@ -31,6 +31,8 @@
 //!    2–3, plus a start from the nominal; the exact symmetries — the mirror `z → −z` and the
 //!    per-leg radial duals ([`radial_dual`]) — are added; candidates are ranked by residual
 //!    (ties within the noise) and then by distance to the nominal.
+//! 5. **Planning** ([`plan`]): pose angles within the leg strokes that minimise the Cramér–Rao
+//!    bound at the nominal, the driven leg and the lengths to command, the predicted accuracy.
 //!
 //! ## Example
 //!
@@ -69,6 +71,8 @@ mod calibrate;
 mod error;
 mod frames;
 mod model;
+mod montecarlo;
+mod plan;
 mod stage1;
 mod stage2;
 mod stage3;
@@ -80,6 +84,8 @@ pub use calibrate::{
 pub use error::SolveError;
 pub use frames::{kabsch, to_user_frames};
 pub use model::LengthModel;
+pub use montecarlo::{TrialOutcome, cramer_rao, paper_protocol, trial};
+pub use plan::{PairPlan, Plan, PlanOptions, exact_measurements, plan};
 pub use stage1::{
     PairSolution, PairStage1, RootKind, Stage1Options, Stage1Root, d_matrix, stage1_bezoutian,
     stage1_linear,

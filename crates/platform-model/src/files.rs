@@ -2,8 +2,22 @@
 //!
 //! Parsing is two-step: serde reads the TOML into loosely typed records (type errors carry the
 //! parser's line and column), then validation turns them into checked types, with errors that
-//! name the key (`pair[2].poses[0][3]`). Writers emit every number with Rust's shortest
-//! round-trip formatting, so a file read back gives bit-identical values.
+//! name the key (`pair[2].poses[0][3]`).
+//!
+//! Keys a format does not know are not errors (formats may be extended with more keys), but a
+//! typo (`rotaton`, `[limit]`, `nosie`) would silently change a file's meaning, so the
+//! `parse_*_with_warnings` functions also return one warning per unknown key, naming its path
+//! and the keys known at that level. (The text is read twice: once by serde into the typed
+//! records, whose errors carry line and column, and once into a plain [`toml::Table`] that is
+//! walked against the known key lists.)
+//!
+//! **Round trips.** Writers emit lengths and coordinates with Rust's shortest round-trip
+//! formatting, so they read back bit-identical. Protocol angles are radians in memory and degrees
+//! in the file; the writer picks, among the `f64` degree values next to `θ.to_degrees()`, the
+//! shortest one whose `to_radians()` is exactly θ, so `parse_protocol(write_protocol(p))` gives
+//! back bit-identical radians whenever θ is `d.to_radians()` of some `f64` d, in particular for
+//! every protocol read from a file. A few radian values are not the image of any `f64` degree
+//! value; those are written as the degree value that reads back nearest, within one ulp.
 
 use std::fmt::Write as _;
 
@@ -36,6 +50,80 @@ fn check_units(units: &Option<String>) -> Result<(), ModelError> {
     }
 }
 
+/// The keys a file format knows, for the unknown-key warnings.
+#[derive(Debug, Clone, Copy)]
+enum Keys {
+    /// A value (number, string, array of numbers): its content is not looked into.
+    Value,
+    /// A table with these keys.
+    Table(&'static [(&'static str, Keys)]),
+    /// An array of tables (`[[pair]]`) each with these keys.
+    Tables(&'static [(&'static str, Keys)]),
+}
+
+const ROBOT_KEYS: &[(&str, Keys)] = &[
+    ("name", Keys::Value),
+    ("units", Keys::Value),
+    ("base", Keys::Value),
+    ("platform", Keys::Value),
+    ("home", Keys::Table(&[("position", Keys::Value), ("rotation", Keys::Value)])),
+    ("limits", Keys::Table(&[("leg_length", Keys::Value)])),
+];
+
+const MEASUREMENT_KEYS: &[(&str, Keys)] = &[
+    ("units", Keys::Value),
+    ("home", Keys::Value),
+    ("pair", Keys::Tables(&[("clamped", Keys::Value), ("driven", Keys::Value), ("poses", Keys::Value)])),
+];
+
+const PROTOCOL_KEYS: &[(&str, Keys)] = &[
+    ("noise", Keys::Table(&[("kind", Keys::Value), ("amplitude", Keys::Value), ("sigma", Keys::Value)])),
+    ("seed", Keys::Value),
+    (
+        "pair",
+        Keys::Tables(&[
+            ("clamped", Keys::Value),
+            ("angles", Keys::Value),
+            ("driven", Keys::Value),
+            ("lengths", Keys::Value),
+        ]),
+    ),
+];
+
+/// One warning per key of `text` that is not in `known`, e.g.
+/// "unknown key `home.rotaton` ignored (known: position, rotation)".
+fn unknown_keys(text: &str, known: &[(&str, Keys)]) -> Result<Vec<String>, ModelError> {
+    let table: toml::Table = text.parse().map_err(syntax)?;
+    let mut out = Vec::new();
+    walk_keys("", &table, known, &mut out);
+    Ok(out)
+}
+
+fn walk_keys(prefix: &str, table: &toml::Table, known: &[(&str, Keys)], out: &mut Vec<String>) {
+    for (name, value) in table {
+        let path = format!("{prefix}{name}");
+        match known.iter().find(|(k, _)| k == name) {
+            None => {
+                let names: Vec<&str> = known.iter().map(|(k, _)| *k).collect();
+                out.push(format!("unknown key `{path}` ignored (known: {})", names.join(", ")));
+            }
+            Some((_, Keys::Value)) => {}
+            Some((_, Keys::Table(sub))) => {
+                if let Some(t) = value.as_table() {
+                    walk_keys(&format!("{path}."), t, sub, out);
+                }
+            }
+            Some((_, Keys::Tables(sub))) => {
+                for (i, item) in value.as_array().into_iter().flatten().enumerate() {
+                    if let Some(t) = item.as_table() {
+                        walk_keys(&format!("{path}[{i}]."), t, sub, out);
+                    }
+                }
+            }
+        }
+    }
+}
+
 fn point(key: &str, v: &[f64]) -> Result<Vector3<f64>, ModelError> {
     if v.len() != 3 {
         return Err(invalid(key, format!("a point has 3 coordinates, got {}", v.len())));
@@ -49,7 +137,7 @@ fn point(key: &str, v: &[f64]) -> Result<Vector3<f64>, ModelError> {
 }
 
 fn six_points(key: &str, v: &Option<Vec<Vec<f64>>>) -> Result<[Vector3<f64>; 6], ModelError> {
-    let v = v.as_ref().ok_or_else(|| ModelError::MissingKey { key: key.into() })?;
+    let v = v.as_ref().ok_or_else(|| ModelError::missing(key))?;
     if v.len() != 6 {
         return Err(invalid(key, format!("expected 6 points (one per leg), got {}", v.len())));
     }
@@ -81,7 +169,8 @@ struct RawRobot {
     limits: Option<RawLimits>,
 }
 
-/// Parses and validates a robot file.
+/// Parses and validates a robot file; unknown keys are ignored (see
+/// [`parse_robot_with_warnings`] to hear about them).
 ///
 /// ```
 /// let text = r#"
@@ -97,16 +186,34 @@ struct RawRobot {
 /// assert!(err.to_string().contains("home"));
 /// ```
 pub fn parse_robot(text: &str) -> Result<Geometry, ModelError> {
+    parse_robot_with_warnings(text).map(|(g, _)| g)
+}
+
+/// Parses and validates a robot file, with one warning per unknown key (a typo such as
+/// `rotaton` would otherwise silently leave the default rotation).
+///
+/// ```
+/// let text = r#"
+/// base = [[300,0,0],[150,260,0],[-150,260,0],[-300,0,0],[-150,-260,0],[150,-260,0]]
+/// platform = [[100,50,0],[-10,110,0],[-90,60,0],[-90,-60,0],[-10,-110,0],[100,-50,0]]
+/// [home]
+/// position = [0, 0, 500]
+/// rotaton = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+/// "#;
+/// let (g, warnings) = platform_model::parse_robot_with_warnings(text).unwrap();
+/// assert_eq!(g.home().rotation, nalgebra::Matrix3::identity());
+/// assert_eq!(warnings, ["unknown key `home.rotaton` ignored (known: position, rotation)"]);
+/// ```
+pub fn parse_robot_with_warnings(text: &str) -> Result<(Geometry, Vec<String>), ModelError> {
     let raw: RawRobot = toml::from_str(text).map_err(syntax)?;
+    let warnings = unknown_keys(text, ROBOT_KEYS)?;
     check_units(&raw.units)?;
     let base = six_points("base", &raw.base)?;
     let platform = six_points("platform", &raw.platform)?;
-    let home = raw.home.ok_or_else(|| ModelError::MissingKey { key: "home".into() })?;
+    let home = raw.home.ok_or_else(|| ModelError::missing("home"))?;
     let position = point(
         "home.position",
-        home.position
-            .as_deref()
-            .ok_or_else(|| ModelError::MissingKey { key: "home.position".into() })?,
+        home.position.as_deref().ok_or_else(|| ModelError::missing("home.position"))?,
     )?;
     let rotation = match &home.rotation {
         None => Matrix3::identity(),
@@ -137,7 +244,7 @@ pub fn parse_robot(text: &str) -> Result<Geometry, ModelError> {
         }
         g = g.with_stroke([stroke[0], stroke[1]]).map_err(|e| e.at_key("limits.leg_length"))?;
     }
-    Ok(g)
+    Ok((g, warnings))
 }
 
 fn fmt_point(v: &Vector3<f64>) -> String {
@@ -268,12 +375,14 @@ fn clamped_pair(key: &str, v: &[i64]) -> Result<ClampedPair, ModelError> {
     ClampedPair::new(v[0], v[1]).map_err(|e| e.at_key(key))
 }
 
-/// Parses and validates a measurement file with the default [`MeasurementChecks`].
+/// Parses and validates a measurement file with the default [`MeasurementChecks`]; unknown keys
+/// are ignored (see [`parse_measurements_with_warnings`]).
 pub fn parse_measurements(text: &str) -> Result<Measurements, ModelError> {
     parse_measurements_with(text, &MeasurementChecks::default())
 }
 
-/// Parses and validates a measurement file.
+/// Parses and validates a measurement file; unknown keys are ignored (see
+/// [`parse_measurements_with_warnings`]).
 ///
 /// ```
 /// let text = "home = [600, 601, 602, 603, 604, 605]\n[[pair]]\nclamped = [1, 2]\nposes = [[600, 601, 610, 603, 604, 605]]\n";
@@ -287,24 +396,36 @@ pub fn parse_measurements_with(
     text: &str,
     checks: &MeasurementChecks,
 ) -> Result<Measurements, ModelError> {
+    parse_measurements_with_warnings(text, checks).map(|(m, _)| m)
+}
+
+/// Parses and validates a measurement file, with one warning per unknown key.
+///
+/// ```
+/// use platform_model::{MeasurementChecks, parse_measurements_with_warnings};
+/// let text = "home = [600, 601, 602, 603, 604, 605]\n[[pair]]\nclamped = [1, 2]\ndrivn = 3\nposes = [[600, 601, 610, 603, 604, 605]]\n";
+/// let (m, warnings) = parse_measurements_with_warnings(text, &MeasurementChecks::default()).unwrap();
+/// assert_eq!(m.pairs[0].driven, None);
+/// assert_eq!(warnings, ["unknown key `pair[0].drivn` ignored (known: clamped, driven, poses)"]);
+/// ```
+pub fn parse_measurements_with_warnings(
+    text: &str,
+    checks: &MeasurementChecks,
+) -> Result<(Measurements, Vec<String>), ModelError> {
     let raw: RawMeasurements = toml::from_str(text).map_err(syntax)?;
+    let warnings = unknown_keys(text, MEASUREMENT_KEYS)?;
     check_units(&raw.units)?;
-    let home = six_lengths(
-        "home",
-        raw.home.as_deref().ok_or_else(|| ModelError::MissingKey { key: "home".into() })?,
-    )?;
+    let home = six_lengths("home", raw.home.as_deref().ok_or_else(|| ModelError::missing("home"))?)?;
     let raw_pairs = raw.pair.unwrap_or_default();
     if raw_pairs.is_empty() {
-        return Err(ModelError::MissingKey { key: "pair (at least one [[pair]] block)".into() });
+        return Err(no_pairs());
     }
     let mut pairs = Vec::with_capacity(raw_pairs.len());
     for (b, rp) in raw_pairs.iter().enumerate() {
         let key = format!("pair[{b}]");
         let pair = clamped_pair(
             &format!("{key}.clamped"),
-            rp.clamped
-                .as_deref()
-                .ok_or_else(|| ModelError::MissingKey { key: format!("{key}.clamped") })?,
+            rp.clamped.as_deref().ok_or_else(|| ModelError::missing(format!("{key}.clamped")))?,
         )?;
         let driven = match rp.driven {
             None => None,
@@ -325,7 +446,7 @@ pub fn parse_measurements_with(
         let raw_poses = rp
             .poses
             .as_ref()
-            .ok_or_else(|| ModelError::MissingKey { key: format!("{key}.poses") })?;
+            .ok_or_else(|| ModelError::missing(format!("{key}.poses")))?;
         if raw_poses.is_empty() {
             return Err(invalid(format!("{key}.poses"), "no poses"));
         }
@@ -369,7 +490,11 @@ pub fn parse_measurements_with(
         }
         pairs.push(PairMeasurements { pair, driven, poses });
     }
-    Ok(Measurements { home, pairs })
+    Ok((Measurements { home, pairs }, warnings))
+}
+
+fn no_pairs() -> ModelError {
+    ModelError::missing_with_hint("pair", "at least one [[pair]] block is needed")
 }
 
 fn fmt_lengths(l: &[f64; 6]) -> String {
@@ -497,37 +622,130 @@ struct RawProtocol {
     pair: Option<Vec<RawProtocolPair>>,
 }
 
-fn nonneg(key: &str, x: Option<f64>) -> Result<f64, ModelError> {
-    let x = x.ok_or_else(|| ModelError::MissingKey { key: key.into() })?;
+/// Angles of one pair closer than this (degrees), or an angle closer than this to 0, are the same
+/// pose (or the home pose): such a pose adds no information, and its measurement file would be
+/// refused ([`parse_measurements`] refuses poses that repeat home or another pose).
+pub const MIN_ANGLE_SEPARATION_DEG: f64 = 1e-6;
+
+/// Distance between two angles (degrees) on the circle, in [0, 180].
+fn angular_distance_deg(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// Why pose angle `theta` (degrees) cannot follow the `earlier` ones of its pair, if it cannot:
+/// it is (nearly) the home pose, or (nearly) repeats the earlier angle at the returned index.
+pub(crate) fn pose_angle_problem(theta_deg: f64, earlier_deg: &[f64]) -> Option<PoseAngleProblem> {
+    if angular_distance_deg(theta_deg, 0.0) < MIN_ANGLE_SEPARATION_DEG {
+        return Some(PoseAngleProblem::Home);
+    }
+    earlier_deg
+        .iter()
+        .position(|&e| angular_distance_deg(theta_deg, e) < MIN_ANGLE_SEPARATION_DEG)
+        .map(PoseAngleProblem::Repeats)
+}
+
+/// See [`pose_angle_problem`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PoseAngleProblem {
+    /// The angle is (nearly) 0: the pose is home.
+    Home,
+    /// The angle is (nearly) the one at this index of the same pair.
+    Repeats(usize),
+}
+
+fn nonneg(key: &str, x: Option<f64>, hint: &str) -> Result<f64, ModelError> {
+    let x = x.ok_or_else(|| ModelError::missing_with_hint(key, hint))?;
     if !x.is_finite() || x < 0.0 {
         return Err(invalid(key, format!("must be a finite number >= 0, got {x}")));
     }
     Ok(x)
 }
 
-/// Parses and validates a protocol file.
+fn parse_noise(n: &RawNoise) -> Result<Noise, ModelError> {
+    let shown = match &n.kind {
+        Some(k) => format!("kind = \"{k}\""),
+        None => "no `kind` (which means no noise)".to_string(),
+    };
+    let stray = |key: &str, fix: &str| {
+        invalid(format!("noise.{key}"), format!("`{key}` is not used with {shown}: {fix}"))
+    };
+    const AMPLITUDE_FIX: &str =
+        "uniform noise on [-amplitude, amplitude] needs kind = \"uniform\"; otherwise remove `amplitude`";
+    const SIGMA_FIX: &str =
+        "Gaussian noise of standard deviation sigma needs kind = \"gaussian\"; otherwise remove `sigma`";
+    match n.kind.as_deref() {
+        None | Some("none") => {
+            if n.amplitude.is_some() {
+                return Err(stray("amplitude", AMPLITUDE_FIX));
+            }
+            if n.sigma.is_some() {
+                return Err(stray("sigma", SIGMA_FIX));
+            }
+            Ok(Noise::None)
+        }
+        Some("uniform") => {
+            if n.sigma.is_some() {
+                return Err(stray("sigma", SIGMA_FIX));
+            }
+            let amplitude = nonneg(
+                "noise.amplitude",
+                n.amplitude,
+                "kind = \"uniform\" needs the half-width `amplitude` (mm) of the noise interval",
+            )?;
+            Ok(Noise::Uniform { amplitude })
+        }
+        Some("gaussian") => {
+            if n.amplitude.is_some() {
+                return Err(stray("amplitude", AMPLITUDE_FIX));
+            }
+            let sigma = nonneg(
+                "noise.sigma",
+                n.sigma,
+                "kind = \"gaussian\" needs the standard deviation `sigma` (mm)",
+            )?;
+            Ok(Noise::Gaussian { sigma })
+        }
+        Some(other) => Err(invalid(
+            "noise.kind",
+            format!("unknown noise kind \"{other}\" (expected \"uniform\", \"gaussian\" or \"none\")"),
+        )),
+    }
+}
+
+/// Parses and validates a protocol file; unknown keys are ignored (see
+/// [`parse_protocol_with_warnings`]).
+///
+/// Pose angles must be different poses: an angle within [`MIN_ANGLE_SEPARATION_DEG`] of 0 (the
+/// home pose) or of another angle of the same pair (modulo 360°) is refused.
 ///
 /// ```
 /// let p = platform_model::parse_protocol("seed = 3\nnoise = { kind = \"uniform\", amplitude = 0.001 }\n[[pair]]\nclamped = [1, 2]\nangles = [-40, -15, 20, 45]\n").unwrap();
 /// assert_eq!(p.seed, 3);
 /// let err = platform_model::parse_protocol("noise = { kind = \"pink\" }\n[[pair]]\nclamped = [1, 2]\nangles = [10]\n").unwrap_err();
 /// assert!(err.to_string().contains("noise.kind"));
+/// let err = platform_model::parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [10, 0]\n").unwrap_err();
+/// assert!(err.to_string().contains("pair[0].angles[1]"), "{err}");
 /// ```
 pub fn parse_protocol(text: &str) -> Result<Protocol, ModelError> {
+    parse_protocol_with_warnings(text).map(|(p, _)| p)
+}
+
+/// Parses and validates a protocol file, with one warning per unknown key (a misspelt `nosie`
+/// table would otherwise silently simulate without noise).
+///
+/// ```
+/// let text = "nosie = { kind = \"uniform\", amplitude = 0.001 }\n[[pair]]\nclamped = [1, 2]\nangles = [10, 20]\n";
+/// let (p, warnings) = platform_model::parse_protocol_with_warnings(text).unwrap();
+/// assert_eq!(p.noise, platform_model::Noise::None);
+/// assert_eq!(warnings, ["unknown key `nosie` ignored (known: noise, seed, pair)"]);
+/// ```
+pub fn parse_protocol_with_warnings(text: &str) -> Result<(Protocol, Vec<String>), ModelError> {
     let raw: RawProtocol = toml::from_str(text).map_err(syntax)?;
-    let noise = match raw.noise {
+    let warnings = unknown_keys(text, PROTOCOL_KEYS)?;
+    let noise = match &raw.noise {
         None => Noise::None,
-        Some(n) => match n.kind.as_deref() {
-            None | Some("none") => Noise::None,
-            Some("uniform") => Noise::Uniform { amplitude: nonneg("noise.amplitude", n.amplitude)? },
-            Some("gaussian") => Noise::Gaussian { sigma: nonneg("noise.sigma", n.sigma)? },
-            Some(other) => {
-                return Err(invalid(
-                    "noise.kind",
-                    format!("unknown noise kind \"{other}\" (expected \"uniform\", \"gaussian\" or \"none\")"),
-                ));
-            }
-        },
+        Some(n) => parse_noise(n)?,
     };
     let seed = match raw.seed {
         None => 0,
@@ -536,36 +754,29 @@ pub fn parse_protocol(text: &str) -> Result<Protocol, ModelError> {
     };
     let raw_pairs = raw.pair.unwrap_or_default();
     if raw_pairs.is_empty() {
-        return Err(ModelError::MissingKey { key: "pair (at least one [[pair]] block)".into() });
+        return Err(no_pairs());
     }
     let mut pairs = Vec::new();
     for (b, rp) in raw_pairs.iter().enumerate() {
         let key = format!("pair[{b}]");
         let pair = clamped_pair(
             &format!("{key}.clamped"),
-            rp.clamped
-                .as_deref()
-                .ok_or_else(|| ModelError::MissingKey { key: format!("{key}.clamped") })?,
+            rp.clamped.as_deref().ok_or_else(|| ModelError::missing(format!("{key}.clamped")))?,
         )?;
-        let angles = match &rp.angles {
-            None => None,
-            Some(a) => {
-                if a.is_empty() {
-                    return Err(invalid(format!("{key}.angles"), "no angles"));
-                }
-                let mut out = Vec::with_capacity(a.len());
-                for (i, x) in a.iter().enumerate() {
-                    if !x.is_finite() || x.abs() > 180.0 {
-                        return Err(invalid(
-                            format!("{key}.angles[{i}]"),
-                            format!("angle must be finite degrees in [-180, 180], got {x}"),
-                        ));
-                    }
-                    out.push(x.to_radians());
-                }
-                Some(out)
+        if let Some(a) = &rp.angles {
+            if a.is_empty() {
+                return Err(invalid(format!("{key}.angles"), "no angles"));
             }
-        };
+            for (i, x) in a.iter().enumerate() {
+                if !x.is_finite() || x.abs() > 180.0 {
+                    return Err(invalid(
+                        format!("{key}.angles[{i}]"),
+                        format!("angle must be finite degrees in [-180, 180], got {x}"),
+                    ));
+                }
+            }
+        }
+        let angles: Option<Vec<f64>> = rp.angles.as_ref().map(|a| a.iter().map(|x| x.to_radians()).collect());
         let motion = match (rp.driven, &rp.lengths) {
             (Some(d), Some(lengths)) => {
                 if !(1..=6).contains(&d) {
@@ -594,20 +805,87 @@ pub fn parse_protocol(text: &str) -> Result<Protocol, ModelError> {
                 }
                 Motion::Driven { leg, lengths: lengths.clone(), hints: angles }
             }
-            (Some(_), None) => return Err(ModelError::MissingKey { key: format!("{key}.lengths") }),
-            (None, Some(_)) => return Err(ModelError::MissingKey { key: format!("{key}.driven") }),
+            (Some(_), None) => {
+                return Err(ModelError::missing_with_hint(
+                    format!("{key}.lengths"),
+                    "`driven` needs the commanded `lengths` (mm) of the driven leg",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(ModelError::missing_with_hint(
+                    format!("{key}.driven"),
+                    "`lengths` needs `driven`, the number of the leg they command",
+                ));
+            }
             (None, None) => match angles {
-                Some(a) => Motion::Angles(a),
+                Some(a) => {
+                    let deg = rp.angles.as_deref().unwrap_or_default();
+                    for (i, &x) in deg.iter().enumerate() {
+                        match pose_angle_problem(x, &deg[..i]) {
+                            None => {}
+                            Some(PoseAngleProblem::Home) => {
+                                return Err(invalid(
+                                    format!("{key}.angles[{i}]"),
+                                    format!(
+                                        "angle {x}° is (within {MIN_ANGLE_SEPARATION_DEG}°) zero: that pose is the home pose, and a measurement pose must turn the platform away from home"
+                                    ),
+                                ));
+                            }
+                            Some(PoseAngleProblem::Repeats(j)) => {
+                                return Err(invalid(
+                                    format!("{key}.angles[{i}]"),
+                                    format!(
+                                        "angle {x}° is the same pose as {key}.angles[{j}] = {}° (within {MIN_ANGLE_SEPARATION_DEG}°, modulo 360°): each pose of a pair must be a different angle",
+                                        deg[j]
+                                    ),
+                                ));
+                            }
+                        }
+                    }
+                    Motion::Angles(a)
+                }
                 None => {
-                    return Err(ModelError::MissingKey {
-                        key: format!("{key}.angles (or driven and lengths)"),
-                    });
+                    return Err(ModelError::missing_with_hint(
+                        format!("{key}.angles"),
+                        "give the pose angles (degrees), or `driven` and `lengths`",
+                    ));
                 }
             },
         };
         pairs.push(ProtocolPair { pair, motion });
     }
-    Ok(Protocol { noise, seed, pairs })
+    Ok((Protocol { noise, seed, pairs }, warnings))
+}
+
+/// The degree value to write for an angle of `radians`: among the `f64` values within 16 ulps of
+/// `radians.to_degrees()`, the shortest in decimal whose `to_radians()` is exactly `radians`, or,
+/// if none is, the one whose `to_radians()` is nearest.
+fn degrees_for(radians: f64) -> f64 {
+    if !radians.is_finite() || radians == 0.0 {
+        return radians.to_degrees();
+    }
+    // to_radians is a multiplication, odd in its argument: work on the magnitude
+    let target = radians.abs();
+    let d0 = target.to_degrees();
+    let mut best = d0;
+    let mut best_key = (f64::INFINITY, usize::MAX);
+    let bits = d0.to_bits();
+    for k in 0..=32u64 {
+        // 0, +1, -1, +2, -2, ... ulps from d0
+        let step = k.div_ceil(2);
+        let candidate_bits = if k % 2 == 1 { bits.checked_add(step) } else { bits.checked_sub(step) };
+        let Some(c) = candidate_bits.map(f64::from_bits) else { continue };
+        if !c.is_finite() || c <= 0.0 {
+            continue;
+        }
+        let miss = (c.to_radians() - target).abs();
+        let key = if miss == 0.0 { (0.0, format!("{c:?}").len()) } else { (miss, usize::MAX) };
+        if key < best_key {
+            best_key = key;
+            best = c;
+        }
+    }
+    best.copysign(radians)
 }
 
 fn fmt_list(v: &[f64]) -> String {
@@ -616,6 +894,10 @@ fn fmt_list(v: &[f64]) -> String {
 }
 
 /// Writes a protocol file (angles in degrees); `comment` lines go at the top.
+///
+/// Reading it back gives the same protocol: lengths, noise and seed bit-identical, and angles
+/// bit-identical radians whenever they are the `to_radians()` of an `f64` degree value (as every
+/// angle read from a file is), otherwise within one ulp (see the module documentation).
 ///
 /// ```
 /// let p = platform_model::parse_protocol("seed = 3\n[[pair]]\nclamped = [1, 4]\ndriven = 2\nlengths = [610.5, 590.0]\nangles = [30, -30]\n").unwrap();
@@ -639,13 +921,13 @@ pub fn write_protocol(p: &Protocol, comment: &[&str]) -> String {
         let _ = writeln!(s, "\n[[pair]]\nclamped = [{a}, {b}]");
         match &pp.motion {
             Motion::Angles(a) => {
-                let deg: Vec<f64> = a.iter().map(|x| x.to_degrees()).collect();
+                let deg: Vec<f64> = a.iter().map(|x| degrees_for(*x)).collect();
                 let _ = writeln!(s, "angles = {}", fmt_list(&deg));
             }
             Motion::Driven { leg, lengths, hints } => {
                 let _ = writeln!(s, "driven = {}\nlengths = {}", leg + 1, fmt_list(lengths));
                 if let Some(h) = hints {
-                    let deg: Vec<f64> = h.iter().map(|x| x.to_degrees()).collect();
+                    let deg: Vec<f64> = h.iter().map(|x| degrees_for(*x)).collect();
                     let _ = writeln!(s, "# approximate angles: for each length, the nearer of its two angles is meant");
                     let _ = writeln!(s, "angles = {}", fmt_list(&deg));
                 }

@@ -68,9 +68,10 @@ pub mod strategies;
 pub use builtin::{BUILTINS, Builtin, SymmetricHexapod, builtin};
 pub use error::ModelError;
 pub use files::{
-    MAX_LENGTH_MM, MeasurementChecks, Measurements, Motion, Noise, PairMeasurements, Protocol,
-    ProtocolPair, parse_measurements, parse_measurements_with, parse_protocol, parse_robot,
-    write_measurements, write_protocol, write_robot,
+    MAX_LENGTH_MM, MIN_ANGLE_SEPARATION_DEG, MeasurementChecks, Measurements, Motion, Noise,
+    PairMeasurements, Protocol, ProtocolPair, parse_measurements, parse_measurements_with,
+    parse_measurements_with_warnings, parse_protocol, parse_protocol_with_warnings, parse_robot,
+    parse_robot_with_warnings, write_measurements, write_protocol, write_robot,
 };
 pub use frame::{HomeFrame, HomeGeometry};
 pub use geometry::{COINCIDENCE_TOLERANCE_MM, Geometry, ROTATION_TOLERANCE};

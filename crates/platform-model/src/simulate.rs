@@ -10,7 +10,10 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use crate::error::ModelError;
-use crate::files::{Measurements, Motion, Noise, PairMeasurements, Protocol};
+use crate::files::{
+    MIN_ANGLE_SEPARATION_DEG, Measurements, Motion, Noise, PairMeasurements, PoseAngleProblem, Protocol,
+    pose_angle_problem,
+};
 use crate::geometry::Geometry;
 use crate::pair::wrap;
 
@@ -53,18 +56,29 @@ impl NoiseSource {
 }
 
 /// The angles (radians) of one pair's poses, resolving driven-leg lengths in closed form.
+///
+/// An unreachable length gives [`ModelError::Unreachable`]; [`simulate`] also says which length.
 pub fn pair_angles(
     g: &Geometry,
     pair: crate::ClampedPair,
     motion: &Motion,
 ) -> Result<Vec<f64>, ModelError> {
+    resolve_angles(g, pair, motion).map_err(|(_, e)| e)
+}
+
+/// [`pair_angles`], with the index of the length that failed.
+fn resolve_angles(
+    g: &Geometry,
+    pair: crate::ClampedPair,
+    motion: &Motion,
+) -> Result<Vec<f64>, (usize, ModelError)> {
     match motion {
         Motion::Angles(a) => Ok(a.clone()),
         Motion::Driven { leg, lengths, hints } => lengths
             .iter()
             .enumerate()
             .map(|(i, l)| {
-                let [t1, t2] = g.driven_angles(pair, *leg, *l)?;
+                let [t1, t2] = g.driven_angles(pair, *leg, *l).map_err(|e| (i, e))?;
                 let pick = match hints.as_ref().and_then(|h| h.get(i)) {
                     Some(h) => {
                         if wrap(t1 - h).abs() <= wrap(t2 - h).abs() {
@@ -89,7 +103,11 @@ pub fn pair_angles(
 
 /// Simulates a protocol on a geometry.
 ///
-/// With a stroke on the geometry, a pose that would take a leg out of it is refused.
+/// Refused, with an error naming the protocol key of the pose (`pair[i].angles[j]`, or
+/// `pair[i].lengths[j]` for a driven leg): a driven length out of reach; a pose at (within
+/// [`MIN_ANGLE_SEPARATION_DEG`]) the home pose or at the angle of an earlier pose of its pair,
+/// which would give a measurement file that [`crate::parse_measurements`] refuses; and, with a
+/// stroke on the geometry, a pose that would take a leg out of it.
 ///
 /// ```
 /// use platform_model::{simulate, parse_protocol, SymmetricHexapod, ClampedPair};
@@ -98,6 +116,11 @@ pub fn pair_angles(
 /// let sim = simulate(&g, &p).unwrap();
 /// let exact = g.pair_leg_lengths(ClampedPair::new(1, 2).unwrap(), 20f64.to_radians());
 /// approx::assert_relative_eq!(sim.measurements.pairs[0].poses[2][3], exact[3], epsilon = 1e-9);
+/// // a driven length equal to the home length resolves to the home pose
+/// let home = g.home_lengths()[2];
+/// let p = parse_protocol(&format!("[[pair]]\nclamped = [1, 2]\ndriven = 3\nlengths = [{home:?}]\n")).unwrap();
+/// let err = simulate(&g, &p).unwrap_err().to_string();
+/// assert!(err.contains("pair[0].lengths[0]") && err.contains("home pose"), "{err}");
 /// ```
 pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelError> {
     let mut noise = NoiseSource::new(protocol.noise, protocol.seed);
@@ -106,15 +129,59 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
     let mut pairs = Vec::with_capacity(protocol.pairs.len());
     let mut all_angles = Vec::with_capacity(protocol.pairs.len());
     for (b, pp) in protocol.pairs.iter().enumerate() {
-        let angles = pair_angles(g, pp.pair, &pp.motion).map_err(|e| e.at_key(format!("pair[{b}]")))?;
+        let (list, driven) = match &pp.motion {
+            Motion::Driven { leg, .. } => ("lengths", Some(*leg)),
+            Motion::Angles(_) => ("angles", None),
+        };
+        let pose_key = |i: usize| format!("pair[{b}].{list}[{i}]");
+        let angles = resolve_angles(g, pp.pair, &pp.motion).map_err(|(i, e)| e.at_key(pose_key(i)))?;
+        // what a pose is, in messages: "angle θ°" or "length ℓ mm of leg d (angle θ°)"
+        let what = |i: usize| match (&pp.motion, driven) {
+            (Motion::Driven { lengths, .. }, Some(leg)) => format!(
+                "length {} mm of leg {} gives the angle {:.6}°",
+                lengths[i],
+                leg + 1,
+                angles[i].to_degrees()
+            ),
+            _ => format!("angle {:.6}°", angles[i].to_degrees()),
+        };
+        let degrees: Vec<f64> = angles.iter().map(|t| t.to_degrees()).collect();
         let mut poses = Vec::with_capacity(angles.len());
         for (i, &theta) in angles.iter().enumerate() {
+            if !theta.is_finite() {
+                return Err(ModelError::InvalidKey {
+                    key: pose_key(i),
+                    problem: format!("angle is not a finite number ({theta})"),
+                });
+            }
+            match pose_angle_problem(degrees[i], &degrees[..i]) {
+                None => {}
+                Some(PoseAngleProblem::Home) => {
+                    return Err(ModelError::InvalidKey {
+                        key: pose_key(i),
+                        problem: format!(
+                            "{}, within {MIN_ANGLE_SEPARATION_DEG}° of the home pose: a measurement pose must turn the platform away from home",
+                            what(i)
+                        ),
+                    });
+                }
+                Some(PoseAngleProblem::Repeats(j)) => {
+                    return Err(ModelError::InvalidKey {
+                        key: pose_key(i),
+                        problem: format!(
+                            "{}, the same pose as {} (within {MIN_ANGLE_SEPARATION_DEG}°): each pose of a pair must be a different angle",
+                            what(i),
+                            pose_key(j)
+                        ),
+                    });
+                }
+            }
             let exact = g.pair_leg_lengths(pp.pair, theta);
             if let Some([min, max]) = g.stroke() {
                 for j in pp.pair.free_legs() {
                     if exact[j] < min || exact[j] > max {
                         return Err(ModelError::InvalidKey {
-                            key: format!("pair[{b}] pose {i}"),
+                            key: pose_key(i),
                             problem: format!(
                                 "at {:.4}° leg {} would be {:.4} mm, outside the stroke {min}..{max} mm",
                                 theta.to_degrees(),
@@ -131,10 +198,6 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
             }
             poses.push(row);
         }
-        let driven = match &pp.motion {
-            Motion::Driven { leg, .. } => Some(*leg),
-            Motion::Angles(_) => None,
-        };
         pairs.push(PairMeasurements { pair: pp.pair, driven, poses });
         all_angles.push(angles);
     }

@@ -8,9 +8,12 @@ use crate::args::Command;
 use crate::error::CliError;
 
 pub mod calibrate;
+pub mod demo;
+pub mod plan;
 pub mod robots;
 pub mod roots;
 pub mod simulate;
+pub mod study;
 
 /// Runs one subcommand.
 pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> {
@@ -19,5 +22,8 @@ pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> 
         Command::Simulate(args) => simulate::run(args, out),
         Command::Calibrate(args) => calibrate::run(args, out),
         Command::Roots(args) => roots::run(args, out),
+        Command::Plan(args) => plan::run(args, out),
+        Command::Demo(args) => demo::run(args, out),
+        Command::Study(args) => study::run(args, out),
     }
 }

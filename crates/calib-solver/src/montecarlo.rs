@@ -1,0 +1,102 @@
+//! Monte-Carlo accuracy of the whole calibration against a planted truth, and the Cramér–Rao
+//! bound of the same experiment.
+
+use platform_model::{Geometry, Noise, Protocol, simulate};
+
+use crate::calibrate::{CalibrationOptions, calibrate, point_errors};
+use crate::error::SolveError;
+use crate::model::LengthModel;
+use crate::stage3::{PointStd, covariance_std};
+
+/// The outcome of one simulated calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialOutcome {
+    /// Seed of the noise.
+    pub seed: u64,
+    /// Noise (as simulated).
+    pub noise: Noise,
+    /// RMS over the identified base points of the 3-D error of the best candidate (mm).
+    pub rms_base_error: f64,
+    /// Same over b₂..b₆ (mm).
+    pub rms_platform_error: f64,
+    /// Largest single-point error (mm).
+    pub max_error: f64,
+    /// RMS length residual of the best candidate (mm).
+    pub rms_residual: f64,
+    /// Candidates tying with the best.
+    pub ties: usize,
+    /// Why the calibration failed, if it did (the error fields are then NaN).
+    pub failure: Option<String>,
+}
+
+/// Simulates `protocol` (with its noise and seed) on `truth`, calibrates from `nominal`, and
+/// compares the best candidate with the truth in the home frame.
+pub fn trial(truth: &Geometry, nominal: &Geometry, protocol: &Protocol, opts: &CalibrationOptions) -> TrialOutcome {
+    let fail = |reason: String| TrialOutcome {
+        seed: protocol.seed,
+        noise: protocol.noise,
+        rms_base_error: f64::NAN,
+        rms_platform_error: f64::NAN,
+        max_error: f64::NAN,
+        rms_residual: f64::NAN,
+        ties: 0,
+        failure: Some(reason),
+    };
+    let sim = match simulate(truth, protocol) {
+        Ok(s) => s,
+        Err(e) => return fail(e.to_string()),
+    };
+    let t = match truth.in_home_frame() {
+        Ok(t) => t,
+        Err(e) => return fail(e.to_string()),
+    };
+    match calibrate(nominal, &sim.measurements, opts) {
+        Ok(cal) => {
+            let (b, p, mx) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
+            TrialOutcome {
+                seed: protocol.seed,
+                noise: protocol.noise,
+                rms_base_error: b,
+                rms_platform_error: p,
+                max_error: mx,
+                rms_residual: cal.best().rms,
+                ties: cal.ties(),
+                failure: None,
+            }
+        }
+        Err(e) => fail(e.to_string()),
+    }
+}
+
+/// The Cramér–Rao standard deviations of the experiment `protocol` at the truth, for length
+/// errors of standard deviation `sigma` (uniform noise of half-width a: σ = a/√3).
+///
+/// ```
+/// use calib_solver::cramer_rao;
+/// let truth = platform_model::builtin("nategh-agheli-2009-measured").unwrap();
+/// let mut text = String::new();
+/// for k in 2..=5 { text += &format!("[[pair]]\nclamped = [1, {k}]\nangles = [-60, -25, 30, 65]\n"); }
+/// let crb = cramer_rao(&truth, &platform_model::parse_protocol(&text).unwrap(), 0.001 / 3f64.sqrt()).unwrap();
+/// assert!(crb.rms_base() > 0.01 && crb.rms_base() < 0.05);
+/// ```
+pub fn cramer_rao(truth: &Geometry, protocol: &Protocol, sigma: f64) -> Result<PointStd, SolveError> {
+    let exact = Protocol { noise: Noise::None, ..protocol.clone() };
+    let sim = simulate(truth, &exact).map_err(|e| SolveError::Nominal { message: e.to_string() })?;
+    let t = truth.in_home_frame().map_err(|e| SolveError::Nominal { message: e.to_string() })?;
+    let model = LengthModel::new(&sim.measurements);
+    Ok(covariance_std(&model, &model.pack(&t, &sim.angles), sigma))
+}
+
+/// The paper's protocol: pairs (1,2)..(1,5), the same pose angles (degrees) for each.
+pub fn paper_protocol(angles_deg: &[f64], noise: Noise, seed: u64) -> Protocol {
+    Protocol {
+        noise,
+        seed,
+        pairs: (2..=5)
+            .map(|k| platform_model::ProtocolPair {
+                pair: platform_model::ClampedPair::new(1, k).expect("legs 1..5 are valid"),
+                motion: platform_model::Motion::Angles(angles_deg.iter().map(|a| a.to_radians()).collect()),
+            })
+            .collect(),
+    }
+}
