@@ -211,7 +211,10 @@ fn the_angle_that_used_to_lose_an_ulp_round_trips_and_is_written_as_typed() {
     let text = write_protocol(&p, &[]);
     assert!(text.contains("angles = [-6.0, 20.0, 45.5]"), "{text}");
     assert_eq!(parse_protocol(&text).unwrap(), p);
-    let p = parse_protocol("[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0]\nangles = [-6]\n").unwrap();
+    let p = parse_protocol(
+        "[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0]\nangles = [-6]\n",
+    )
+    .unwrap();
     assert_eq!(parse_protocol(&write_protocol(&p, &[])).unwrap(), p);
 }
 
@@ -297,10 +300,16 @@ fn assert_missing_key(e: ModelError, key: &str) {
 #[track_caller]
 fn assert_missing_key_hint(e: ModelError, key: &str, fragment: &str) {
     match &e {
-        ModelError::MissingKey { key: k, hint: Some(h) } => {
+        ModelError::MissingKey {
+            key: k,
+            hint: Some(h),
+        } => {
             assert_eq!(k, key, "{e}");
             assert!(h.contains(fragment), "{e}");
-            assert!(e.to_string().starts_with(&format!("missing key `{key}`: ")), "{e}");
+            assert!(
+                e.to_string().starts_with(&format!("missing key `{key}`: ")),
+                "{e}"
+            );
         }
         other => panic!("expected MissingKey at `{key}` with a hint, got {other:?}"),
     }
@@ -789,7 +798,10 @@ fn invalid_key_identical_poses() {
         pairs: vec![platform_model::PairMeasurements {
             pair,
             driven: None,
-            poses: [0.2, 0.4, 0.2].iter().map(|t| g.pair_leg_lengths(pair, *t)).collect(),
+            poses: [0.2, 0.4, 0.2]
+                .iter()
+                .map(|t| g.pair_leg_lengths(pair, *t))
+                .collect(),
         }],
     };
     assert_invalid_key(
@@ -879,7 +891,8 @@ fn missing_keys() {
         "at least one [[pair]] block",
     );
     assert_missing_key_hint(
-        parse_measurements("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]\npair = []").unwrap_err(),
+        parse_measurements("home = [600.0, 601.0, 602.0, 603.0, 604.0, 605.0]\npair = []")
+            .unwrap_err(),
         "pair",
         "at least one [[pair]] block",
     );
@@ -888,7 +901,11 @@ fn missing_keys() {
         "pair[0].lengths",
         "`driven` needs the commanded `lengths`",
     );
-    assert_missing_key_hint(protocol_err("driven = 4", ""), "pair[0].driven", "`lengths` needs `driven`");
+    assert_missing_key_hint(
+        protocol_err("driven = 4", ""),
+        "pair[0].driven",
+        "`lengths` needs `driven`",
+    );
     assert_missing_key_hint(
         protocol_err("driven = 4\nlengths = [600.0, 610.0]", ""),
         "pair[0].angles",
@@ -900,11 +917,18 @@ fn missing_keys() {
         "kind = \"uniform\" needs the half-width",
     );
     assert_missing_key_hint(
-        protocol_err("kind = \"uniform\", amplitude = 0.001", "kind = \"gaussian\""),
+        protocol_err(
+            "kind = \"uniform\", amplitude = 0.001",
+            "kind = \"gaussian\"",
+        ),
         "noise.sigma",
         "standard deviation",
     );
-    assert_missing_key_hint(parse_protocol("seed = 3").unwrap_err(), "pair", "at least one [[pair]] block");
+    assert_missing_key_hint(
+        parse_protocol("seed = 3").unwrap_err(),
+        "pair",
+        "at least one [[pair]] block",
+    );
     // no key path contains prose
     for e in [
         parse_protocol("seed = 3").unwrap_err(),
@@ -924,7 +948,10 @@ fn noise_parameters_must_match_their_kind() {
         "`amplitude` is not used with kind = \"none\"",
     );
     assert_invalid_key(
-        protocol_err("kind = \"uniform\", amplitude = 0.001", "kind = \"none\", sigma = 0.001"),
+        protocol_err(
+            "kind = \"uniform\", amplitude = 0.001",
+            "kind = \"none\", sigma = 0.001",
+        ),
         "noise.sigma",
         "`sigma` is not used with kind = \"none\"",
     );
@@ -944,39 +971,83 @@ fn noise_parameters_must_match_their_kind() {
         "not used with kind = \"uniform\"",
     );
     assert_invalid_key(
-        protocol_err("kind = \"uniform\", amplitude = 0.001", "kind = \"gaussian\", sigma = 0.001, amplitude = 0.001"),
+        protocol_err(
+            "kind = \"uniform\", amplitude = 0.001",
+            "kind = \"gaussian\", sigma = 0.001, amplitude = 0.001",
+        ),
         "noise.amplitude",
         "`amplitude` is not used with kind = \"gaussian\"",
     );
     // the right combinations are accepted
     for (from, to, noise) in [
-        ("kind = \"uniform\", amplitude = 0.001", "kind = \"none\"", Noise::None),
-        ("kind = \"uniform\", amplitude = 0.001", "kind = \"gaussian\", sigma = 0.5", Noise::Gaussian { sigma: 0.5 }),
-        ("amplitude = 0.001", "amplitude = 0.25", Noise::Uniform { amplitude: 0.25 }),
+        (
+            "kind = \"uniform\", amplitude = 0.001",
+            "kind = \"none\"",
+            Noise::None,
+        ),
+        (
+            "kind = \"uniform\", amplitude = 0.001",
+            "kind = \"gaussian\", sigma = 0.5",
+            Noise::Gaussian { sigma: 0.5 },
+        ),
+        (
+            "amplitude = 0.001",
+            "amplitude = 0.25",
+            Noise::Uniform { amplitude: 0.25 },
+        ),
     ] {
-        assert_eq!(parse_protocol(&PROTOCOL.replace(from, to)).unwrap().noise, noise);
+        assert_eq!(
+            parse_protocol(&PROTOCOL.replace(from, to)).unwrap().noise,
+            noise
+        );
     }
 }
 
 #[test]
 fn zero_and_repeated_angles_are_refused_in_protocols() {
     let angles = |a: &str| parse_protocol(&format!("[[pair]]\nclamped = [1, 2]\nangles = {a}\n"));
-    assert_invalid_key(angles("[-40.0, 0.0, 20.0]").unwrap_err(), "pair[0].angles[1]", "home pose");
-    assert_invalid_key(angles("[-40.0, -0.0]").unwrap_err(), "pair[0].angles[1]", "home pose");
-    assert_invalid_key(angles("[5e-7, 20.0]").unwrap_err(), "pair[0].angles[0]", "home pose");
+    assert_invalid_key(
+        angles("[-40.0, 0.0, 20.0]").unwrap_err(),
+        "pair[0].angles[1]",
+        "home pose",
+    );
+    assert_invalid_key(
+        angles("[-40.0, -0.0]").unwrap_err(),
+        "pair[0].angles[1]",
+        "home pose",
+    );
+    assert_invalid_key(
+        angles("[5e-7, 20.0]").unwrap_err(),
+        "pair[0].angles[0]",
+        "home pose",
+    );
     assert_invalid_key(
         angles("[10.0, 20.0, 10.0]").unwrap_err(),
         "pair[0].angles[2]",
         "the same pose as pair[0].angles[0] = 10°",
     );
-    assert_invalid_key(angles("[10.0, 10.0000005]").unwrap_err(), "pair[0].angles[1]", "same pose");
+    assert_invalid_key(
+        angles("[10.0, 10.0000005]").unwrap_err(),
+        "pair[0].angles[1]",
+        "same pose",
+    );
     // a half turn either way is one pose
-    assert_invalid_key(angles("[180.0, 20.0, -180.0]").unwrap_err(), "pair[0].angles[2]", "modulo 360");
+    assert_invalid_key(
+        angles("[180.0, 20.0, -180.0]").unwrap_err(),
+        "pair[0].angles[2]",
+        "modulo 360",
+    );
     // just outside the tolerance is fine, and so is the same angle in another pair
     angles("[2e-6, 10.0, 10.000002]").unwrap();
-    parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [10]\n[[pair]]\nclamped = [1, 3]\nangles = [10]\n").unwrap();
+    parse_protocol(
+        "[[pair]]\nclamped = [1, 2]\nangles = [10]\n[[pair]]\nclamped = [1, 3]\nangles = [10]\n",
+    )
+    .unwrap();
     // as hints of driven lengths, angles are not poses: 0 means "the angle nearer home"
-    parse_protocol("[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0, 610.0]\nangles = [0.0, 0.0]\n").unwrap();
+    parse_protocol(
+        "[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0, 610.0]\nangles = [0.0, 0.0]\n",
+    )
+    .unwrap();
 }
 
 #[test]
@@ -988,7 +1059,14 @@ fn zero_and_repeated_poses_are_refused_by_simulate() {
     let driven = |lengths: Vec<f64>, hints: Option<Vec<f64>>| Protocol {
         noise: Noise::Uniform { amplitude: 0.001 },
         seed: 1,
-        pairs: vec![ProtocolPair { pair, motion: Motion::Driven { leg: 3, lengths, hints } }],
+        pairs: vec![ProtocolPair {
+            pair,
+            motion: Motion::Driven {
+                leg: 3,
+                lengths,
+                hints,
+            },
+        }],
     };
     // the home length resolves to the home pose (the smaller |θ| of its two angles)
     assert_invalid_key(
@@ -998,7 +1076,11 @@ fn zero_and_repeated_poses_are_refused_by_simulate() {
     );
     // the same length twice, or two lengths resolving to the same angle
     let e = simulate(&g, &driven(vec![l, 600.0, l], None)).unwrap_err();
-    assert_invalid_key(e, "pair[0].lengths[2]", "the same pose as pair[0].lengths[0]");
+    assert_invalid_key(
+        e,
+        "pair[0].lengths[2]",
+        "the same pose as pair[0].lengths[0]",
+    );
     // the home length with a hint towards its other angle is a valid pose
     let [t1, t2] = g.driven_angles(pair, 3, home).unwrap();
     let far = if t1.abs() > t2.abs() { t1 } else { t2 };
@@ -1010,9 +1092,22 @@ fn zero_and_repeated_poses_are_refused_by_simulate() {
     let angles = |a: Vec<f64>| Protocol {
         noise: Noise::None,
         seed: 0,
-        pairs: vec![ProtocolPair { pair, motion: Motion::Angles(vec![0.5]) }, ProtocolPair { pair, motion: Motion::Angles(a) }],
+        pairs: vec![
+            ProtocolPair {
+                pair,
+                motion: Motion::Angles(vec![0.5]),
+            },
+            ProtocolPair {
+                pair,
+                motion: Motion::Angles(a),
+            },
+        ],
     };
-    assert_invalid_key(simulate(&g, &angles(vec![0.2, 0.0])).unwrap_err(), "pair[1].angles[1]", "home pose");
+    assert_invalid_key(
+        simulate(&g, &angles(vec![0.2, 0.0])).unwrap_err(),
+        "pair[1].angles[1]",
+        "home pose",
+    );
     assert_invalid_key(
         simulate(&g, &angles(vec![0.2, 0.2 + 1e-10])).unwrap_err(),
         "pair[1].angles[1]",
@@ -1032,13 +1127,23 @@ fn out_of_stroke_errors_name_the_pose_key() {
     let home = g.home_lengths()[0];
     let g = g.with_stroke([home - 5.0, home + 5.0]).unwrap();
     let p = parse_protocol("[[pair]]\nclamped = [1, 2]\nangles = [0.5, -40.0]\n").unwrap();
-    assert_invalid_key(simulate(&g, &p).unwrap_err(), "pair[0].angles[1]", "outside the stroke");
+    assert_invalid_key(
+        simulate(&g, &p).unwrap_err(),
+        "pair[0].angles[1]",
+        "outside the stroke",
+    );
     let pair = ClampedPair::new(1, 3).unwrap();
     let within = g.pair_leg_lengths(pair, 0.01)[3];
     let outside = g.pair_leg_lengths(pair, 0.7)[3];
-    let text = format!("[[pair]]\nclamped = [1, 2]\nangles = [1.0]\n[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [{within:?}, {outside:?}]\nangles = [0.5, 40]\n");
+    let text = format!(
+        "[[pair]]\nclamped = [1, 2]\nangles = [1.0]\n[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [{within:?}, {outside:?}]\nangles = [0.5, 40]\n"
+    );
     let p = parse_protocol(&text).unwrap();
-    assert_invalid_key(simulate(&g, &p).unwrap_err(), "pair[1].lengths[1]", "outside the stroke");
+    assert_invalid_key(
+        simulate(&g, &p).unwrap_err(),
+        "pair[1].lengths[1]",
+        "outside the stroke",
+    );
 }
 
 const TYPO_ROBOT: &str = r#"
@@ -1066,18 +1171,23 @@ fn unknown_keys_are_warnings_naming_path_and_known_keys() {
             "unknown key `nmae` ignored (known: name, units, base, platform, home, limits)",
         ]
     );
-    let robot = format!("{ROBOT}
+    let robot = format!(
+        "{ROBOT}
 [limits]
 leg_length = [100.0, 900.0]
 stroke = 3
-");
+"
+    );
     assert_eq!(
         parse_robot_with_warnings(&robot).unwrap().1,
         ["unknown key `limits.stroke` ignored (known: leg_length)"]
     );
 
-    let text = format!("{MEASUREMENTS}comment = \"x\"\n[[pair]]\nclamped = [1, 3]\nposes = [[600.0, 611.0, 602.0, 613.0, 614.0, 615.0]]\npose = 1\n");
-    let (m, warnings) = parse_measurements_with_warnings(&text, &MeasurementChecks::default()).unwrap();
+    let text = format!(
+        "{MEASUREMENTS}comment = \"x\"\n[[pair]]\nclamped = [1, 3]\nposes = [[600.0, 611.0, 602.0, 613.0, 614.0, 615.0]]\npose = 1\n"
+    );
+    let (m, warnings) =
+        parse_measurements_with_warnings(&text, &MeasurementChecks::default()).unwrap();
     assert_eq!(m, parse_measurements(&text).unwrap());
     assert_eq!(
         warnings,
@@ -1088,7 +1198,9 @@ stroke = 3
     );
     let text = MEASUREMENTS.replace("units", "unit");
     assert_eq!(
-        parse_measurements_with_warnings(&text, &MeasurementChecks::default()).unwrap().1,
+        parse_measurements_with_warnings(&text, &MeasurementChecks::default())
+            .unwrap()
+            .1,
         ["unknown key `unit` ignored (known: units, home, pair)"]
     );
 
@@ -1104,29 +1216,84 @@ stroke = 3
         ]
     );
     // errors still win over warnings
-    assert!(parse_protocol_with_warnings("nosie = 1\nseed = -1\n[[pair]]\nclamped = [1, 2]\nangles = [3]\n").is_err());
+    assert!(
+        parse_protocol_with_warnings(
+            "nosie = 1\nseed = -1\n[[pair]]\nclamped = [1, 2]\nangles = [3]\n"
+        )
+        .is_err()
+    );
 }
 
 #[test]
 fn known_files_give_no_warnings() {
-    assert_eq!(parse_robot_with_warnings(ROBOT).unwrap().1, Vec::<String>::new());
-    assert_eq!(parse_protocol_with_warnings(PROTOCOL).unwrap().1, Vec::<String>::new());
+    assert_eq!(
+        parse_robot_with_warnings(ROBOT).unwrap().1,
+        Vec::<String>::new()
+    );
+    assert_eq!(
+        parse_protocol_with_warnings(PROTOCOL).unwrap().1,
+        Vec::<String>::new()
+    );
     let checks = MeasurementChecks::default();
-    assert_eq!(parse_measurements_with_warnings(MEASUREMENTS, &checks).unwrap().1, Vec::<String>::new());
+    assert_eq!(
+        parse_measurements_with_warnings(MEASUREMENTS, &checks)
+            .unwrap()
+            .1,
+        Vec::<String>::new()
+    );
     // everything the writers write is known
-    let g = builtin("nategh-agheli-2009-measured").unwrap().with_stroke([400.0, 800.0]).unwrap();
-    assert_eq!(parse_robot_with_warnings(&write_robot(&g, &["c"])).unwrap().1, Vec::<String>::new());
+    let g = builtin("nategh-agheli-2009-measured")
+        .unwrap()
+        .with_stroke([400.0, 800.0])
+        .unwrap();
+    assert_eq!(
+        parse_robot_with_warnings(&write_robot(&g, &["c"]))
+            .unwrap()
+            .1,
+        Vec::<String>::new()
+    );
     let p = parse_protocol("noise = { kind = \"gaussian\", sigma = 0.001 }\nseed = 2\n[[pair]]\nclamped = [1, 2]\nangles = [-40, 20]\n[[pair]]\nclamped = [1, 3]\ndriven = 4\nlengths = [600.0, 610.0]\nangles = [-10, 10]\n").unwrap();
-    assert_eq!(parse_protocol_with_warnings(&write_protocol(&p, &["c"])).unwrap().1, Vec::<String>::new());
+    assert_eq!(
+        parse_protocol_with_warnings(&write_protocol(&p, &["c"]))
+            .unwrap()
+            .1,
+        Vec::<String>::new()
+    );
     let m = simulate(&g, &p).unwrap().measurements;
-    assert_eq!(parse_measurements_with_warnings(&write_measurements(&m, &["c"]), &checks).unwrap().1, Vec::<String>::new());
+    assert_eq!(
+        parse_measurements_with_warnings(&write_measurements(&m, &["c"]), &checks)
+            .unwrap()
+            .1,
+        Vec::<String>::new()
+    );
     // and so is every good file of the corpus
     let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/good");
     for name in ["robot.toml", "robot-stroke.toml"] {
-        assert_eq!(parse_robot_with_warnings(&read_file(data.join(name).to_str().unwrap()).unwrap()).unwrap().1, Vec::<String>::new(), "{name}");
+        assert_eq!(
+            parse_robot_with_warnings(&read_file(data.join(name).to_str().unwrap()).unwrap())
+                .unwrap()
+                .1,
+            Vec::<String>::new(),
+            "{name}"
+        );
     }
-    assert_eq!(parse_protocol_with_warnings(&read_file(data.join("protocol.toml").to_str().unwrap()).unwrap()).unwrap().1, Vec::<String>::new());
-    assert_eq!(parse_measurements_with_warnings(&read_file(data.join("measurements.toml").to_str().unwrap()).unwrap(), &checks).unwrap().1, Vec::<String>::new());
+    assert_eq!(
+        parse_protocol_with_warnings(
+            &read_file(data.join("protocol.toml").to_str().unwrap()).unwrap()
+        )
+        .unwrap()
+        .1,
+        Vec::<String>::new()
+    );
+    assert_eq!(
+        parse_measurements_with_warnings(
+            &read_file(data.join("measurements.toml").to_str().unwrap()).unwrap(),
+            &checks
+        )
+        .unwrap()
+        .1,
+        Vec::<String>::new()
+    );
 }
 
 #[test]

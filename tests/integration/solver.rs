@@ -17,7 +17,13 @@ use rand_chacha::ChaCha8Rng;
 /// The geometry with every attachment point moved by up to `mm` in each coordinate (seeded).
 pub fn perturbed(g: &Geometry, mm: f64, seed: u64) -> Geometry {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut d = || Vector3::new(rng.random_range(-mm..mm), rng.random_range(-mm..mm), rng.random_range(-mm..mm));
+    let mut d = || {
+        Vector3::new(
+            rng.random_range(-mm..mm),
+            rng.random_range(-mm..mm),
+            rng.random_range(-mm..mm),
+        )
+    };
     let base = std::array::from_fn(|i| g.base()[i] + d());
     let platform = std::array::from_fn(|i| g.platform()[i] + d());
     Geometry::new("perturbed", base, platform, *g.home()).expect("a few mm keep a valid geometry")
@@ -38,7 +44,10 @@ pub fn paper_protocol(angles_deg: [f64; 4], noise: Noise, seed: u64) -> Protocol
 }
 
 fn measured() -> (Geometry, Geometry) {
-    (builtin("nategh-agheli-2009-measured").unwrap(), builtin("nategh-agheli-2009").unwrap())
+    (
+        builtin("nategh-agheli-2009-measured").unwrap(),
+        builtin("nategh-agheli-2009").unwrap(),
+    )
 }
 
 proptest! {
@@ -85,14 +94,23 @@ proptest! {
 #[test]
 fn noise_free_on_the_builtin_robot_with_every_alternative() {
     let (truth, nominal) = measured();
-    let sim = simulate(&truth, &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0)).unwrap();
+    let sim = simulate(
+        &truth,
+        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
+    )
+    .unwrap();
     let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
     let t = truth.in_home_frame().unwrap();
     let (_, _, mx) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
     assert!(mx < 1e-8, "{mx}");
     // method.md §3: a second, genuinely different geometry also fits exactly on this robot; with its
     // mirror images and the radial duals, every exact fit ties
-    let exact: Vec<_> = cal.solutions.iter().map(|&i| &cal.candidates[i]).filter(|c| c.ties_best).collect();
+    let exact: Vec<_> = cal
+        .solutions
+        .iter()
+        .map(|&i| &cal.candidates[i])
+        .filter(|c| c.ties_best)
+        .collect();
     assert_eq!(exact.len(), 2, "true robot and the second exact geometry");
     assert!(exact[1].distance_to_nominal > 20.0 * exact[0].distance_to_nominal);
     assert_eq!(cal.ties(), 2 * 2 * 32);
@@ -110,17 +128,31 @@ fn noise_free_on_the_builtin_robot_with_every_alternative() {
     }
     // every stage-1 pair lists its 8 roots: home ×4, cyclic ±i, and the mirror pair
     for s in &cal.stage1 {
-        let kinds: Vec<RootKind> = s.roots.iter().flat_map(|r| std::iter::repeat_n(r.kind, r.multiplicity)).collect();
+        let kinds: Vec<RootKind> = s
+            .roots
+            .iter()
+            .flat_map(|r| std::iter::repeat_n(r.kind, r.multiplicity))
+            .collect();
         assert_eq!(kinds.len(), 8);
-        assert_eq!(kinds.iter().filter(|k| **k == RootKind::Spurious).count(), 6);
-        assert_eq!(kinds.iter().filter(|k| **k == RootKind::Candidate).count(), 2);
+        assert_eq!(
+            kinds.iter().filter(|k| **k == RootKind::Spurious).count(),
+            6
+        );
+        assert_eq!(
+            kinds.iter().filter(|k| **k == RootKind::Candidate).count(),
+            2
+        );
     }
 }
 
 #[test]
 fn images_fit_exactly_as_well() {
     let (truth, _) = measured();
-    let sim = simulate(&truth, &paper_protocol([-50.0, -20.0, 25.0, 55.0], Noise::None, 0)).unwrap();
+    let sim = simulate(
+        &truth,
+        &paper_protocol([-50.0, -20.0, 25.0, 55.0], Noise::None, 0),
+    )
+    .unwrap();
     let model = LengthModel::new(&sim.measurements);
     let t = truth.in_home_frame().unwrap();
     let base = model.residuals(&model.pack(&t, &sim.angles)).amax();
@@ -132,7 +164,11 @@ fn images_fit_exactly_as_well() {
             let r = model.residuals(&model.pack(&g, &a)).amax();
             assert!(r < 1e-9, "mirror {mirror} mask {mask:b}: {r}");
             // and it is a different robot
-            assert!((g.base[3] - t.base[3]).norm() > 1.0 || (g.platform[3] - t.platform[3]).norm() > 1.0 || mask & 0b00100 == 0);
+            assert!(
+                (g.base[3] - t.base[3]).norm() > 1.0
+                    || (g.platform[3] - t.platform[3]).norm() > 1.0
+                    || mask & 0b00100 == 0
+            );
         }
     }
 }
@@ -140,13 +176,26 @@ fn images_fit_exactly_as_well() {
 #[test]
 fn structured_lm_reaches_the_dense_reference_optimum() {
     let (truth, nominal) = measured();
-    let sim = simulate(&truth, &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::Uniform { amplitude: 0.001 }, 3)).unwrap();
+    let sim = simulate(
+        &truth,
+        &paper_protocol(
+            [-60.0, -25.0, 30.0, 65.0],
+            Noise::Uniform { amplitude: 0.001 },
+            3,
+        ),
+    )
+    .unwrap();
     let model = LengthModel::new(&sim.measurements);
     let nh = nominal.in_home_frame().unwrap();
     let start = model.pack(&nh, &sim.angles);
     let a = refine(&model, start.clone(), &Default::default());
     let b = refine_dense(&model, start, &Default::default());
-    assert!((a.ssr - b.ssr).abs() <= 1e-6 * b.ssr, "{} vs {}", a.ssr, b.ssr);
+    assert!(
+        (a.ssr - b.ssr).abs() <= 1e-6 * b.ssr,
+        "{} vs {}",
+        a.ssr,
+        b.ssr
+    );
     assert!((a.params - b.params).amax() < 1e-4);
 }
 
@@ -163,14 +212,24 @@ pub struct Efficiency {
 }
 
 /// Monte Carlo of the paper's experiment with uniform noise of half-width `amp`.
-pub fn efficiency(truth: &Geometry, nominal: &Geometry, angles: [f64; 4], amp: f64, trials: u64) -> Efficiency {
+pub fn efficiency(
+    truth: &Geometry,
+    nominal: &Geometry,
+    angles: [f64; 4],
+    amp: f64,
+    trials: u64,
+) -> Efficiency {
     let t = truth.in_home_frame().unwrap();
     let exact = simulate(truth, &paper_protocol(angles, Noise::None, 0)).unwrap();
     let model = LengthModel::new(&exact.measurements);
     let crb = covariance_std(&model, &model.pack(&t, &exact.angles), amp / 3f64.sqrt());
     let (mut sb, mut sp) = (0.0, 0.0);
     for seed in 0..trials {
-        let sim = simulate(truth, &paper_protocol(angles, Noise::Uniform { amplitude: amp }, 1000 + seed)).unwrap();
+        let sim = simulate(
+            truth,
+            &paper_protocol(angles, Noise::Uniform { amplitude: amp }, 1000 + seed),
+        )
+        .unwrap();
         let cal = calibrate(nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
         let (eb, ep, _) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
         sb += eb * eb;
@@ -189,9 +248,22 @@ fn estimator_is_efficient_at_one_micrometre() {
     let (truth, nominal) = measured();
     let e = efficiency(&truth, &nominal, [-60.0, -25.0, 30.0, 65.0], 0.001, 200);
     // 200 trials × 5 points: the RMS is known to about ±3 %; an efficient estimator is at 1.0
-    assert!(e.rms_base < 1.15 * e.crb_base, "base {} vs CRB {}", e.rms_base, e.crb_base);
-    assert!(e.rms_platform < 1.15 * e.crb_platform, "platform {} vs CRB {}", e.rms_platform, e.crb_platform);
-    assert!(e.rms_base > 0.8 * e.crb_base, "suspiciously better than the bound");
+    assert!(
+        e.rms_base < 1.15 * e.crb_base,
+        "base {} vs CRB {}",
+        e.rms_base,
+        e.crb_base
+    );
+    assert!(
+        e.rms_platform < 1.15 * e.crb_platform,
+        "platform {} vs CRB {}",
+        e.rms_platform,
+        e.crb_platform
+    );
+    assert!(
+        e.rms_base > 0.8 * e.crb_base,
+        "suspiciously better than the bound"
+    );
 }
 
 #[test]
@@ -214,7 +286,10 @@ fn three_poses_leave_a_one_parameter_family() {
     let p = Protocol {
         noise: Noise::None,
         seed: 0,
-        pairs: vec![ProtocolPair { pair: ClampedPair::new(1, 2).unwrap(), motion: Motion::Angles(angles.to_vec()) }],
+        pairs: vec![ProtocolPair {
+            pair: ClampedPair::new(1, 2).unwrap(),
+            motion: Motion::Angles(angles.to_vec()),
+        }],
     };
     let m: Measurements = simulate(&truth, &p).unwrap().measurements;
     let d = calib_solver::d_matrix(&m.home, &m.pairs[0]);
@@ -244,10 +319,18 @@ fn three_poses_leave_a_one_parameter_family() {
         jac[(1, c)] = (fa[1] - fb[1]) / (2.0 * h);
     }
     let sv = jac.singular_values();
-    assert_eq!(sv.iter().filter(|s| **s > 1e-8 * sv.max()).count(), 2, "rank 2 of 3: a curve of solutions");
+    assert_eq!(
+        sv.iter().filter(|s| **s > 1e-8 * sv.max()).count(),
+        2,
+        "rank 2 of 3: a curve of solutions"
+    );
     // and a point of that curve away from the truth fits D exactly as well: move along the kernel
     // kernel of the 2×3 Jacobian: the cross product of its rows
-    let k = Vector3::new(jac[(0, 0)], jac[(0, 1)], jac[(0, 2)]).cross(&Vector3::new(jac[(1, 0)], jac[(1, 1)], jac[(1, 2)]));
+    let k = Vector3::new(jac[(0, 0)], jac[(0, 1)], jac[(0, 2)]).cross(&Vector3::new(
+        jac[(1, 0)],
+        jac[(1, 1)],
+        jac[(1, 2)],
+    ));
     let k = k / k.norm();
     let mut moved = angles;
     for _ in 0..50 {
@@ -271,7 +354,10 @@ fn three_poses_leave_a_one_parameter_family() {
             }
         }
     }
-    assert!((moved[0] - angles[0]).abs() > 1e-2, "moved along the family");
+    assert!(
+        (moved[0] - angles[0]).abs() > 1e-2,
+        "moved along the family"
+    );
     assert!(f(&moved).iter().all(|v| v.abs() < 1e-9), "still a solution");
 }
 
@@ -281,7 +367,11 @@ fn small_angles_are_ill_conditioned_as_predicted() {
     let (truth, _) = measured();
     let t = truth.in_home_frame().unwrap();
     let crb = |deg: f64| {
-        let sim = simulate(&truth, &paper_protocol([-deg, -deg / 2.5, deg / 2.0, deg], Noise::None, 0)).unwrap();
+        let sim = simulate(
+            &truth,
+            &paper_protocol([-deg, -deg / 2.5, deg / 2.0, deg], Noise::None, 0),
+        )
+        .unwrap();
         let model = LengthModel::new(&sim.measurements);
         covariance_std(&model, &model.pack(&t, &sim.angles), 0.001 / 3f64.sqrt()).rms_base()
     };
@@ -292,7 +382,11 @@ fn small_angles_are_ill_conditioned_as_predicted() {
 #[test]
 fn user_frames_restore_the_nominal_frames() {
     let (truth, nominal) = measured();
-    let sim = simulate(&truth, &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0)).unwrap();
+    let sim = simulate(
+        &truth,
+        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
+    )
+    .unwrap();
     let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
     let g = calib_solver::to_user_frames(&cal.best().geometry, &nominal, "calibrated").unwrap();
     // the calibrated robot reproduces the home lengths of legs 2..6 and every pose length
@@ -313,5 +407,8 @@ fn user_frames_restore_the_nominal_frames() {
         assert!((g.base()[j] - truth.base()[j]).norm() < 10.0);
         assert!((g.platform()[j] - truth.platform()[j]).norm() < 10.0);
     }
-    assert!(matches!(cal.best().origin, Origin::Branch(_) | Origin::Nominal));
+    assert!(matches!(
+        cal.best().origin,
+        Origin::Branch(_) | Origin::Nominal
+    ));
 }

@@ -1,13 +1,20 @@
 //! Criterion benches of the bezoutian crate.
-use bezoutian::{cayley_bezout_matrix, solve_system, univariate_roots, MultiPoly, RootMethod, RootOptions, SolveOptions, UniPoly};
-use criterion::{criterion_group, criterion_main, Criterion};
+use bezoutian::{
+    MultiPoly, RootMethod, RootOptions, SolveOptions, UniPoly, cayley_bezout_matrix, solve_system,
+    univariate_roots,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn g_curve(w1: f64, w2: f64) -> [UniPoly<f64>; 3] {
     let a = w1 * (w1 + 1.0);
     let b = w2 * (w2 + 1.0);
     let c = 2.0 * w1 * w2;
-    [UniPoly::new(vec![0.0, 0.0, a]), UniPoly::new(vec![0.0, c]), UniPoly::new(vec![b, 0.0, a + b + c])]
+    [
+        UniPoly::new(vec![0.0, 0.0, a]),
+        UniPoly::new(vec![0.0, c]),
+        UniPoly::new(vec![b, 0.0, a + b + c]),
+    ]
 }
 
 fn bench_univariate(c: &mut Criterion) {
@@ -21,9 +28,16 @@ fn bench_univariate(c: &mut Criterion) {
         p = &p * &UniPoly::new(vec![a * a + b * b, -2.0 * a, 1.0]);
     }
     let aberth = RootOptions::default();
-    let companion = RootOptions { method: RootMethod::Companion, ..Default::default() };
-    c.bench_function("univariate_roots_deg8_aberth", |b| b.iter(|| univariate_roots(black_box(&p), &aberth).unwrap()));
-    c.bench_function("univariate_roots_deg8_companion", |b| b.iter(|| univariate_roots(black_box(&p), &companion).unwrap()));
+    let companion = RootOptions {
+        method: RootMethod::Companion,
+        ..Default::default()
+    };
+    c.bench_function("univariate_roots_deg8_aberth", |b| {
+        b.iter(|| univariate_roots(black_box(&p), &aberth).unwrap())
+    });
+    c.bench_function("univariate_roots_deg8_companion", |b| {
+        b.iter(|| univariate_roots(black_box(&p), &companion).unwrap())
+    });
 }
 
 fn bench_stage1(c: &mut Criterion) {
@@ -40,10 +54,17 @@ fn bench_stage1(c: &mut Criterion) {
                 let z = root.value;
                 let e = |i, j| {
                     let p: &UniPoly<f64> = m.get(i, j);
-                    p.coeffs().iter().rev().fold(num_complex::Complex64::new(0.0, 0.0), |acc, c| acc * z + c)
+                    p.coeffs()
+                        .iter()
+                        .rev()
+                        .fold(num_complex::Complex64::new(0.0, 0.0), |acc, c| acc * z + c)
                 };
                 let (a, bb) = (e(0, 0), e(0, 1));
-                t2.push(if bb.norm() > 0.0 { -a / bb } else { -e(1, 0) / e(1, 1) });
+                t2.push(if bb.norm() > 0.0 {
+                    -a / bb
+                } else {
+                    -e(1, 0) / e(1, 1)
+                });
             }
             t2
         })
@@ -54,7 +75,9 @@ fn bench_stage1(c: &mut Criterion) {
 fn quadric(n: usize, seed: u64) -> MultiPoly<f64> {
     let mut s = seed;
     let mut next = || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     };
     let mut terms = Vec::new();
@@ -80,7 +103,9 @@ fn bench_systems(c: &mut Criterion) {
         let roots = solve_system(&sys, &opts).unwrap();
         let total: usize = roots.iter().map(|r| r.multiplicity).sum();
         assert_eq!(total, 1 << n, "Bezout bound for {n} quadrics");
-        c.bench_function(&format!("solve_{n}_quadrics_{n}_vars"), |b| b.iter(|| solve_system(black_box(&sys), &opts).unwrap()));
+        c.bench_function(&format!("solve_{n}_quadrics_{n}_vars"), |b| {
+            b.iter(|| solve_system(black_box(&sys), &opts).unwrap())
+        });
     }
 }
 

@@ -6,8 +6,8 @@
 //! for `n + 1` polynomials in `n` variables all variables are eliminated (a number, zero
 //! iff — under the KSY condition — they have a common root); for `n` polynomials in `n`
 //! variables the last variable is kept as the hidden one.
-use bezoutian::{dixon_resultant_exact, parse_system, solve_system, Coeff, SolveOptions};
-use serde_json::{json, Value};
+use bezoutian::{Coeff, SolveOptions, dixon_resultant_exact, parse_system, solve_system};
+use serde_json::{Value, json};
 use std::process::ExitCode;
 
 fn run() -> Result<Value, String> {
@@ -29,7 +29,10 @@ fn run() -> Result<Value, String> {
         } else if polys.len() == n && n >= 1 {
             (0..n - 1).collect()
         } else {
-            return Err(format!("--exact needs n+1 or n polynomials in n variables; got {} in {n}", polys.len()));
+            return Err(format!(
+                "--exact needs n+1 or n polynomials in n variables; got {} in {n}",
+                polys.len()
+            ));
         };
         let r = dixon_resultant_exact(&polys, &eliminate).map_err(|e| e.to_string())?;
         let hidden = r.hidden.map(|h| vars[h].clone());

@@ -96,8 +96,14 @@ mod tests {
     fn conversions() {
         let r = BigRational::new(3.into(), 4.into());
         assert_eq!(f64::from_rational(&r), 0.75);
-        assert_eq!(<BigRational as Coeff>::from_i64(-2).to_c64(), Complex64::new(-2.0, 0.0));
-        assert_eq!(rational_from_f64(0.5), Some(BigRational::new(1.into(), 2.into())));
+        assert_eq!(
+            <BigRational as Coeff>::from_i64(-2).to_c64(),
+            Complex64::new(-2.0, 0.0)
+        );
+        assert_eq!(
+            rational_from_f64(0.5),
+            Some(BigRational::new(1.into(), 2.into()))
+        );
         assert!(rational_from_f64(f64::NAN).is_none());
         assert_eq!(Complex64::new(3.0, 4.0).magnitude(), 5.0);
     }

@@ -108,23 +108,40 @@ fn det_multi<T: Coeff>(m: &[Vec<MultiPoly<T>>], nvars: usize) -> MultiPoly<T> {
 /// [`BezoutianError::DimensionMismatch`] for a wrong number of polynomials or differing
 /// variable counts, [`BezoutianError::BadVariable`] for repeated or out-of-range variables
 /// (at most 31 eliminated variables).
-pub fn dixon_matrix<T: Coeff>(polys: &[MultiPoly<T>], eliminate: &[usize]) -> Result<DixonMatrix<T>, BezoutianError> {
+pub fn dixon_matrix<T: Coeff>(
+    polys: &[MultiPoly<T>],
+    eliminate: &[usize],
+) -> Result<DixonMatrix<T>, BezoutianError> {
     let n = eliminate.len();
     if polys.len() != n + 1 {
-        return Err(BezoutianError::DimensionMismatch { what: "number of polynomials (eliminated variables + 1)", expected: n + 1, found: polys.len() });
+        return Err(BezoutianError::DimensionMismatch {
+            what: "number of polynomials (eliminated variables + 1)",
+            expected: n + 1,
+            found: polys.len(),
+        });
     }
     let nvars = polys[0].nvars();
     if let Some(p) = polys.iter().find(|p| p.nvars() != nvars) {
-        return Err(BezoutianError::DimensionMismatch { what: "variable count of the polynomials", expected: nvars, found: p.nvars() });
+        return Err(BezoutianError::DimensionMismatch {
+            what: "variable count of the polynomials",
+            expected: nvars,
+            found: p.nvars(),
+        });
     }
     for (k, &v) in eliminate.iter().enumerate() {
         if v >= nvars || eliminate[..k].contains(&v) || n > 31 {
-            return Err(BezoutianError::BadVariable { index: v, detail: "eliminated variable out of range or repeated" });
+            return Err(BezoutianError::BadVariable {
+                index: v,
+                detail: "eliminated variable out of range or repeated",
+            });
         }
     }
     let big = nvars + n;
     let map: Vec<usize> = (0..nvars).collect();
-    let mut cur: Vec<MultiPoly<T>> = polys.iter().map(|p| p.embed(big, &map)).collect::<Result<_, _>>()?;
+    let mut cur: Vec<MultiPoly<T>> = polys
+        .iter()
+        .map(|p| p.embed(big, &map))
+        .collect::<Result<_, _>>()?;
     let mut rows = vec![cur.clone()];
     for (k, &x) in eliminate.iter().enumerate() {
         let a = nvars + k;
@@ -136,7 +153,11 @@ pub fn dixon_matrix<T: Coeff>(polys: &[MultiPoly<T>], eliminate: &[usize]) -> Re
     // (terms that cancel exactly in exact arithmetic, e.g. f(x) g(x) - g(x) f(x)); terms
     // below 1e-12 of the largest coefficient are dropped (rounding of the products is
     // ~1e-16 relative to the largest products, the margin covers their number).
-    let cut = if T::EXACT { 0.0 } else { 1e-12 * delta.max_coeff() };
+    let cut = if T::EXACT {
+        0.0
+    } else {
+        1e-12 * delta.max_coeff()
+    };
     let mut table: BTreeMap<Vec<u32>, BTreeMap<Vec<u32>, MultiPoly<T>>> = BTreeMap::new();
     let mut cols_set: BTreeMap<Vec<u32>, ()> = BTreeMap::new();
     for (e, c) in delta.terms() {
@@ -164,10 +185,24 @@ pub fn dixon_matrix<T: Coeff>(polys: &[MultiPoly<T>], eliminate: &[usize]) -> Re
     let mut row_monomials = Vec::new();
     let mut entries = Vec::new();
     for (beta, row) in table {
-        entries.push(col_monomials.iter().map(|g| row.get(g).cloned().unwrap_or_else(|| MultiPoly::zero(nvars))).collect());
+        entries.push(
+            col_monomials
+                .iter()
+                .map(|g| {
+                    row.get(g)
+                        .cloned()
+                        .unwrap_or_else(|| MultiPoly::zero(nvars))
+                })
+                .collect(),
+        );
         row_monomials.push(beta);
     }
-    Ok(DixonMatrix { eliminated: eliminate.to_vec(), row_monomials, col_monomials, entries })
+    Ok(DixonMatrix {
+        eliminated: eliminate.to_vec(),
+        row_monomials,
+        col_monomials,
+        entries,
+    })
 }
 
 /// The resultant obtained from a Dixon matrix: the determinant of a maximal-rank square
@@ -189,8 +224,15 @@ pub struct DixonResultant<T> {
     pub cols: Vec<usize>,
 }
 
-fn uni_entries<T: Coeff>(d: &DixonMatrix<T>) -> Result<(Vec<Vec<UniPoly<T>>>, Option<usize>), BezoutianError> {
-    let nvars = d.entries.first().and_then(|r| r.first()).map_or(0, |p| p.nvars());
+/// Entries of a Dixon matrix as univariate polynomials in the hidden variable, and that variable.
+type UniEntries<T> = (Vec<Vec<UniPoly<T>>>, Option<usize>);
+
+fn uni_entries<T: Coeff>(d: &DixonMatrix<T>) -> Result<UniEntries<T>, BezoutianError> {
+    let nvars = d
+        .entries
+        .first()
+        .and_then(|r| r.first())
+        .map_or(0, |p| p.nvars());
     let mut params: Vec<usize> = Vec::new();
     for p in d.entries.iter().flatten() {
         for v in 0..nvars {
@@ -200,7 +242,10 @@ fn uni_entries<T: Coeff>(d: &DixonMatrix<T>) -> Result<(Vec<Vec<UniPoly<T>>>, Op
         }
     }
     if params.len() > 1 {
-        return Err(BezoutianError::BadVariable { index: params[1], detail: "more than one non-eliminated variable: the resultant would be multivariate" });
+        return Err(BezoutianError::BadVariable {
+            index: params[1],
+            detail: "more than one non-eliminated variable: the resultant would be multivariate",
+        });
     }
     let hidden = params.first().copied();
     let conv = |p: &MultiPoly<T>| -> Result<UniPoly<T>, BezoutianError> {
@@ -209,14 +254,21 @@ fn uni_entries<T: Coeff>(d: &DixonMatrix<T>) -> Result<(Vec<Vec<UniPoly<T>>>, Op
             None => Ok(UniPoly::new(p.terms().map(|(_, c)| c.clone()).collect())),
         }
     };
-    let m = d.entries.iter().map(|r| r.iter().map(conv).collect::<Result<Vec<_>, _>>()).collect::<Result<Vec<_>, _>>()?;
+    let m = d
+        .entries
+        .iter()
+        .map(|r| r.iter().map(conv).collect::<Result<Vec<_>, _>>())
+        .collect::<Result<Vec<_>, _>>()?;
     Ok((m, hidden))
 }
 
 /// Row and column indices of a maximal nonsingular submatrix of a numeric matrix (rows
 /// given as complex rows) by column-pivoted QR (faer): columns from QR of `A`, rows from
 /// QR of the selected columns transposed. Rank: `|R_ii| > rank_tol |R_00|`.
-pub(crate) fn numeric_max_minor(a: &[Vec<Complex64>], rank_tol: f64) -> (usize, Vec<usize>, Vec<usize>) {
+pub(crate) fn numeric_max_minor(
+    a: &[Vec<Complex64>],
+    rank_tol: f64,
+) -> (usize, Vec<usize>, Vec<usize>) {
     let m = a.len();
     let n = a.first().map_or(0, |r| r.len());
     if m == 0 || n == 0 {
@@ -262,7 +314,12 @@ fn exact_max_minor(a: &[Vec<BigRational>]) -> (usize, Vec<usize>, Vec<usize>) {
     let mut cols: Vec<usize> = (0..n).collect();
     let mut r = 0;
     while r < m.min(n) {
-        let Some((pi, pj)) = (r..m).flat_map(|i| (r..n).map(move |j| (i, j))).find(|&(i, j)| !w[i][j].is_zero()) else { break };
+        let Some((pi, pj)) = (r..m)
+            .flat_map(|i| (r..n).map(move |j| (i, j)))
+            .find(|&(i, j)| !w[i][j].is_zero())
+        else {
+            break;
+        };
         w.swap(r, pi);
         rows.swap(r, pi);
         for row in w.iter_mut() {
@@ -305,18 +362,37 @@ fn check_and_build<T: Coeff>(
     let nr = m.len();
     let nc = m.first().map_or(0, |r| r.len());
     if rank == 0 {
-        return Err(BezoutianError::IdenticallyVanishingResultant { detail: format!("the {nr}x{nc} Dixon matrix is zero") });
+        return Err(BezoutianError::IdenticallyVanishingResultant {
+            detail: format!("the {nr}x{nc} Dixon matrix is zero"),
+        });
     }
     if d.eliminated.len() == 1 && rank < nr.max(nc) {
         return Err(BezoutianError::IdenticallyVanishingResultant {
-            detail: format!("the {nr}x{nc} Bézout matrix has rank {rank}: the polynomials have a common factor in the eliminated variable for every value of the hidden one"),
+            detail: format!(
+                "the {nr}x{nc} Bézout matrix has rank {rank}: the polynomials have a common factor in the eliminated variable for every value of the hidden one"
+            ),
         });
     }
     if !ksy {
-        return Err(BezoutianError::KsyConditionFailed { rank, rows: nr, cols: nc });
+        return Err(BezoutianError::KsyConditionFailed {
+            rank,
+            rows: nr,
+            cols: nc,
+        });
     }
-    let sub = PolyMatrix::from_rows(rows.iter().map(|&i| cols.iter().map(|&j| m[i][j].clone()).collect()).collect())?;
-    let info = DixonResultant { resultant: UniPoly::zero(), hidden, dixon_size: (nr, nc), rank, rows, cols };
+    let sub = PolyMatrix::from_rows(
+        rows.iter()
+            .map(|&i| cols.iter().map(|&j| m[i][j].clone()).collect())
+            .collect(),
+    )?;
+    let info = DixonResultant {
+        resultant: UniPoly::zero(),
+        hidden,
+        dixon_size: (nr, nc),
+        rank,
+        rows,
+        cols,
+    };
     Ok((sub, info))
 }
 
@@ -342,17 +418,32 @@ fn check_and_build<T: Coeff>(
 /// identically (zero Dixon matrix, or a rank-deficient Bézout matrix for one eliminated
 /// variable), [`BezoutianError::KsyConditionFailed`] when the matrix is rank deficient and
 /// the constant-monomial row depends on the others, and the errors of [`dixon_matrix`].
-pub fn dixon_resultant_exact(polys: &[MultiPoly<BigRational>], eliminate: &[usize]) -> Result<DixonResultant<BigRational>, BezoutianError> {
+pub fn dixon_resultant_exact(
+    polys: &[MultiPoly<BigRational>],
+    eliminate: &[usize],
+) -> Result<DixonResultant<BigRational>, BezoutianError> {
     let d = dixon_matrix(polys, eliminate)?;
     let (m, hidden) = uni_entries(&d)?;
-    let const_row = d.row_monomials.iter().position(|b| b.iter().all(|&k| k == 0)).unwrap_or(0);
+    let const_row = d
+        .row_monomials
+        .iter()
+        .position(|b| b.iter().all(|&k| k == 0))
+        .unwrap_or(0);
     let mut best = (0, Vec::new(), Vec::new());
     let mut ksy = false;
     for (a, b) in SAMPLES {
         let c = BigRational::new(a.into(), b.into());
-        let num: Vec<Vec<BigRational>> = m.iter().map(|r| r.iter().map(|p| p.eval(&c)).collect()).collect();
+        let num: Vec<Vec<BigRational>> = m
+            .iter()
+            .map(|r| r.iter().map(|p| p.eval(&c)).collect())
+            .collect();
         let sel = exact_max_minor(&num);
-        let without: Vec<Vec<BigRational>> = num.iter().enumerate().filter(|(i, _)| *i != const_row).map(|(_, r)| r.clone()).collect();
+        let without: Vec<Vec<BigRational>> = num
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != const_row)
+            .map(|(_, r)| r.clone())
+            .collect();
         let r_without = exact_max_minor(&without).0;
         if sel.0 > best.0 {
             ksy = r_without < sel.0;
@@ -366,7 +457,9 @@ pub fn dixon_resultant_exact(polys: &[MultiPoly<BigRational>], eliminate: &[usiz
     let (sub, mut info) = check_and_build(&d, m, hidden, rank, rows, cols, ksy)?;
     info.resultant = sub.det();
     if info.resultant.is_zero() {
-        return Err(BezoutianError::IdenticallyVanishingResultant { detail: "the maximal minor is identically zero".into() });
+        return Err(BezoutianError::IdenticallyVanishingResultant {
+            detail: "the maximal minor is identically zero".into(),
+        });
     }
     Ok(info)
 }
@@ -387,14 +480,22 @@ pub fn dixon_resultant_exact(polys: &[MultiPoly<BigRational>], eliminate: &[usiz
 ///
 /// # Errors
 /// As [`dixon_resultant_exact`].
-pub fn dixon_resultant_numeric(polys: &[MultiPoly<f64>], eliminate: &[usize], rank_tol: f64) -> Result<DixonResultant<f64>, BezoutianError> {
+pub fn dixon_resultant_numeric(
+    polys: &[MultiPoly<f64>],
+    eliminate: &[usize],
+    rank_tol: f64,
+) -> Result<DixonResultant<f64>, BezoutianError> {
     let d = dixon_matrix(polys, eliminate)?;
     let (m, hidden) = uni_entries(&d)?;
-    let (rank, rows, cols, ksy) = numeric_selection(&d, &m, hidden.is_some(), rank_tol, |p, x| p.eval(&x.re).to_c64());
+    let (rank, rows, cols, ksy) = numeric_selection(&d, &m, hidden.is_some(), rank_tol, |p, x| {
+        p.eval(&x.re).to_c64()
+    });
     let (sub, mut info) = check_and_build(&d, m, hidden, rank, rows, cols, ksy)?;
     info.resultant = sub.det();
     if info.resultant.is_zero() {
-        return Err(BezoutianError::IdenticallyVanishingResultant { detail: "the maximal minor is numerically zero".into() });
+        return Err(BezoutianError::IdenticallyVanishingResultant {
+            detail: "the maximal minor is numerically zero".into(),
+        });
     }
     Ok(info)
 }
@@ -407,14 +508,26 @@ pub(crate) fn numeric_selection<T: Coeff>(
     rank_tol: f64,
     eval: impl Fn(&UniPoly<T>, Complex64) -> Complex64,
 ) -> (usize, Vec<usize>, Vec<usize>, bool) {
-    let const_row = d.row_monomials.iter().position(|b| b.iter().all(|&k| k == 0)).unwrap_or(0);
+    let const_row = d
+        .row_monomials
+        .iter()
+        .position(|b| b.iter().all(|&k| k == 0))
+        .unwrap_or(0);
     let mut best = (0, Vec::new(), Vec::new());
     let mut ksy = false;
     for (a, b) in SAMPLES {
         let c = Complex64::new(a as f64 / b as f64, 0.0);
-        let num: Vec<Vec<Complex64>> = m.iter().map(|r| r.iter().map(|p| eval(p, c)).collect()).collect();
+        let num: Vec<Vec<Complex64>> = m
+            .iter()
+            .map(|r| r.iter().map(|p| eval(p, c)).collect())
+            .collect();
         let sel = numeric_max_minor(&num, rank_tol);
-        let without: Vec<Vec<Complex64>> = num.iter().enumerate().filter(|(i, _)| *i != const_row).map(|(_, r)| r.clone()).collect();
+        let without: Vec<Vec<Complex64>> = num
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != const_row)
+            .map(|(_, r)| r.clone())
+            .collect();
         let r_without = numeric_rank(&without, rank_tol);
         if sel.0 > best.0 {
             ksy = r_without < sel.0;
@@ -436,7 +549,8 @@ pub(crate) fn numeric_dixon_minor(
 ) -> Result<(PolyMatrix<Complex64>, Option<usize>), BezoutianError> {
     let d = dixon_matrix(polys, eliminate)?;
     let (m, hidden) = uni_entries(&d)?;
-    let (rank, rows, cols, ksy) = numeric_selection(&d, &m, hidden.is_some(), rank_tol, |p, x| p.eval(&x));
+    let (rank, rows, cols, ksy) =
+        numeric_selection(&d, &m, hidden.is_some(), rank_tol, |p, x| p.eval(&x));
     let (sub, _) = check_and_build(&d, m, hidden, rank, rows, cols, ksy)?;
     Ok((sub, hidden))
 }

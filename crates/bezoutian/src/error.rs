@@ -41,7 +41,9 @@ pub enum BezoutianError {
     /// The resultant (Bézoutian / Dixon projection) vanishes identically in the hidden
     /// variable: the polynomials share a common factor / a positive-dimensional set of
     /// solutions, so there is no finite list of isolated roots to report.
-    #[error("the resultant vanishes identically ({detail}): the polynomials share a common factor or a positive-dimensional component, so there are no isolated roots to list")]
+    #[error(
+        "the resultant vanishes identically ({detail}): the polynomials share a common factor or a positive-dimensional component, so there are no isolated roots to list"
+    )]
     IdenticallyVanishingResultant {
         /// How it was detected (matrix rank, identically zero polynomials, ...).
         detail: String,
@@ -49,7 +51,9 @@ pub enum BezoutianError {
     /// The Dixon matrix is rank deficient and the Kapur–Saxena–Yang condition (the row of
     /// the constant monomial is independent of the others) fails, so a maximal minor is not
     /// guaranteed to vanish at the common roots.
-    #[error("Kapur-Saxena-Yang condition fails: Dixon matrix {rows}x{cols} has rank {rank} and its constant-monomial row is dependent")]
+    #[error(
+        "Kapur-Saxena-Yang condition fails: Dixon matrix {rows}x{cols} has rank {rank} and its constant-monomial row is dependent"
+    )]
     KsyConditionFailed {
         /// Numerical or exact rank found.
         rank: usize,

@@ -86,13 +86,17 @@ mod roots;
 mod solve;
 mod uni;
 
-pub use coeff::{rational_from_f64, Coeff};
-pub use dixon::{dixon_matrix, dixon_resultant_exact, dixon_resultant_numeric, DixonMatrix, DixonResultant};
+pub use coeff::{Coeff, rational_from_f64};
+pub use dixon::{
+    DixonMatrix, DixonResultant, dixon_matrix, dixon_resultant_exact, dixon_resultant_numeric,
+};
 pub use error::BezoutianError;
 pub use matrix::PolyMatrix;
 pub use multi::MultiPoly;
 pub use parse::parse_system;
 pub use resultant::{cayley_bezout_matrix, sylvester_matrix};
-pub use roots::{companion_eigenvalues, complex_roots, univariate_roots, Root, RootMethod, RootOptions};
-pub use solve::{solve_system, SolveOptions, SystemRoot};
+pub use roots::{
+    Root, RootMethod, RootOptions, companion_eigenvalues, complex_roots, univariate_roots,
+};
+pub use solve::{SolveOptions, SystemRoot, solve_system};
 pub use uni::UniPoly;

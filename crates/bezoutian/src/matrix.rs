@@ -29,7 +29,10 @@ impl<T: Coeff> PolyMatrix<T> {
     /// assert_eq!(PolyMatrix::<f64>::zeros(3).size(), 3);
     /// ```
     pub fn zeros(n: usize) -> Self {
-        PolyMatrix { n, entries: vec![UniPoly::zero(); n * n] }
+        PolyMatrix {
+            n,
+            entries: vec![UniPoly::zero(); n * n],
+        }
     }
     /// Builds the matrix from its rows.
     ///
@@ -113,7 +116,9 @@ impl<T: Coeff> PolyMatrix<T> {
     /// assert_eq!(m.coefficient_matrices(), vec![vec![1.0], vec![2.0]]);
     /// ```
     pub fn coefficient_matrices(&self) -> Vec<Vec<T>> {
-        let Some(d) = self.max_degree() else { return Vec::new() };
+        let Some(d) = self.max_degree() else {
+            return Vec::new();
+        };
         (0..=d)
             .map(|k| self.entries.iter().map(|e| e.coeff(k)).collect())
             .collect()
@@ -127,7 +132,10 @@ impl<T: Coeff> PolyMatrix<T> {
     /// assert_eq!(c.size(), 1);
     /// ```
     pub fn map<U: Coeff>(&self, f: impl Fn(&T) -> U + Copy) -> PolyMatrix<U> {
-        PolyMatrix { n: self.n, entries: self.entries.iter().map(|e| e.map(f)).collect() }
+        PolyMatrix {
+            n: self.n,
+            entries: self.entries.iter().map(|e| e.map(f)).collect(),
+        }
     }
     /// Fraction-free Bareiss determinant over the polynomial ring: every division is exact.
     /// Use it with exact coefficients; over floats it is correct algebra but can lose
@@ -301,7 +309,12 @@ pub(crate) fn complex_det(mut a: Vec<Complex64>, n: usize) -> Complex64 {
 fn interpolated_det(m: &PolyMatrix<Complex64>) -> Vec<Complex64> {
     let n = m.n;
     let bound: usize = (0..n)
-        .map(|i| (0..n).filter_map(|j| m.get(i, j).degree()).max().unwrap_or(0))
+        .map(|i| {
+            (0..n)
+                .filter_map(|j| m.get(i, j).degree())
+                .max()
+                .unwrap_or(0)
+        })
         .sum();
     let npts = bound + 1;
     let mut vals = Vec::with_capacity(npts);
@@ -337,17 +350,28 @@ mod tests {
         // entries (i + 2j + 1) + (i*j - 2) x + (i == j) x^2
         let e = |i: i64, j: i64| vec![i + 2 * j + 1, i * j - 2, if i == j { 1 } else { 0 }];
         let rows_q: Vec<Vec<UniPoly<BigRational>>> = (0..5)
-            .map(|i| (0..5).map(|j| UniPoly::new(e(i, j).into_iter().map(rat).collect())).collect())
+            .map(|i| {
+                (0..5)
+                    .map(|j| UniPoly::new(e(i, j).into_iter().map(rat).collect()))
+                    .collect()
+            })
             .collect();
         let rows_f: Vec<Vec<UniPoly<f64>>> = (0..5)
-            .map(|i| (0..5).map(|j| UniPoly::new(e(i, j).into_iter().map(|v| v as f64).collect())).collect())
+            .map(|i| {
+                (0..5)
+                    .map(|j| UniPoly::new(e(i, j).into_iter().map(|v| v as f64).collect()))
+                    .collect()
+            })
             .collect();
         let dq = PolyMatrix::from_rows(rows_q).unwrap().det();
         let df = PolyMatrix::from_rows(rows_f).unwrap().det();
         assert_eq!(dq.degree(), df.degree());
         let scale = df.coeffs().iter().fold(0.0f64, |a, c| a.max(c.abs()));
         for (a, b) in dq.coeffs().iter().zip(df.coeffs()) {
-            assert!((f64::from_rational(a) - b).abs() <= 1e-12 * scale, "{a} {b}");
+            assert!(
+                (f64::from_rational(a) - b).abs() <= 1e-12 * scale,
+                "{a} {b}"
+            );
         }
         assert_eq!(dq.leading(), Some(&rat(1)));
     }

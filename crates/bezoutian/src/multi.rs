@@ -34,7 +34,10 @@ impl<T: Coeff> MultiPoly<T> {
     /// assert!(MultiPoly::<f64>::zero(3).is_zero());
     /// ```
     pub fn zero(nvars: usize) -> Self {
-        MultiPoly { nvars, terms: BTreeMap::new() }
+        MultiPoly {
+            nvars,
+            terms: BTreeMap::new(),
+        }
     }
     /// The constant `c`.
     ///
@@ -58,7 +61,10 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::BadVariable`] if `i >= nvars`.
     pub fn var(nvars: usize, i: usize) -> Result<Self, BezoutianError> {
         if i >= nvars {
-            return Err(BezoutianError::BadVariable { index: i, detail: "variable index out of range" });
+            return Err(BezoutianError::BadVariable {
+                index: i,
+                detail: "variable index out of range",
+            });
         }
         let mut e = vec![0; nvars];
         e[i] = 1;
@@ -79,7 +85,11 @@ impl<T: Coeff> MultiPoly<T> {
         let mut p = Self::zero(nvars);
         for (e, c) in terms {
             if e.len() != nvars {
-                return Err(BezoutianError::DimensionMismatch { what: "exponent vector length", expected: nvars, found: e.len() });
+                return Err(BezoutianError::DimensionMismatch {
+                    what: "exponent vector length",
+                    expected: nvars,
+                    found: e.len(),
+                });
             }
             p.add_term(e, c);
         }
@@ -188,11 +198,18 @@ impl<T: Coeff> MultiPoly<T> {
     /// assert_eq!(MultiPoly::constant(1, -3.0).max_coeff(), 3.0);
     /// ```
     pub fn max_coeff(&self) -> f64 {
-        self.terms.values().map(|c| c.magnitude()).fold(0.0, f64::max)
+        self.terms
+            .values()
+            .map(|c| c.magnitude())
+            .fold(0.0, f64::max)
     }
     fn check_point(&self, x_len: usize) -> Result<(), BezoutianError> {
         if x_len != self.nvars {
-            return Err(BezoutianError::DimensionMismatch { what: "evaluation point length", expected: self.nvars, found: x_len });
+            return Err(BezoutianError::DimensionMismatch {
+                what: "evaluation point length",
+                expected: self.nvars,
+                found: x_len,
+            });
         }
         Ok(())
     }
@@ -261,7 +278,13 @@ impl<T: Coeff> MultiPoly<T> {
         Ok(self
             .terms
             .iter()
-            .map(|(e, c)| c.magnitude() * x.iter().zip(e).map(|(xi, &k)| xi.norm().powi(k as i32)).product::<f64>())
+            .map(|(e, c)| {
+                c.magnitude()
+                    * x.iter()
+                        .zip(e)
+                        .map(|(xi, &k)| xi.norm().powi(k as i32))
+                        .product::<f64>()
+            })
             .sum())
     }
     /// Partial derivative in variable `i`.
@@ -276,7 +299,10 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::BadVariable`] if `i >= nvars`.
     pub fn partial(&self, i: usize) -> Result<Self, BezoutianError> {
         if i >= self.nvars {
-            return Err(BezoutianError::BadVariable { index: i, detail: "variable index out of range" });
+            return Err(BezoutianError::BadVariable {
+                index: i,
+                detail: "variable index out of range",
+            });
         }
         let mut p = Self::zero(self.nvars);
         for (e, c) in &self.terms {
@@ -301,7 +327,10 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::BadVariable`] if `i >= nvars`.
     pub fn substitute_value(&self, i: usize, v: &T) -> Result<Self, BezoutianError> {
         if i >= self.nvars {
-            return Err(BezoutianError::BadVariable { index: i, detail: "variable index out of range" });
+            return Err(BezoutianError::BadVariable {
+                index: i,
+                detail: "variable index out of range",
+            });
         }
         let mut p = Self::zero(self.nvars);
         for (e, c) in &self.terms {
@@ -329,7 +358,10 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::BadVariable`] if `i` is out of range or occurs.
     pub fn drop_var(&self, i: usize) -> Result<Self, BezoutianError> {
         if i >= self.nvars || self.degree_in(i).unwrap_or(0) > 0 {
-            return Err(BezoutianError::BadVariable { index: i, detail: "variable out of range or still present" });
+            return Err(BezoutianError::BadVariable {
+                index: i,
+                detail: "variable out of range or still present",
+            });
         }
         let mut p = Self::zero(self.nvars - 1);
         for (e, c) in &self.terms {
@@ -352,10 +384,17 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::DimensionMismatch`] / [`BezoutianError::BadVariable`] for a bad map.
     pub fn embed(&self, new_nvars: usize, map: &[usize]) -> Result<Self, BezoutianError> {
         if map.len() != self.nvars {
-            return Err(BezoutianError::DimensionMismatch { what: "variable map length", expected: self.nvars, found: map.len() });
+            return Err(BezoutianError::DimensionMismatch {
+                what: "variable map length",
+                expected: self.nvars,
+                found: map.len(),
+            });
         }
         if let Some(&bad) = map.iter().find(|&&m| m >= new_nvars) {
-            return Err(BezoutianError::BadVariable { index: bad, detail: "target variable out of range" });
+            return Err(BezoutianError::BadVariable {
+                index: bad,
+                detail: "target variable out of range",
+            });
         }
         let mut p = Self::zero(new_nvars);
         for (e, c) in &self.terms {
@@ -383,14 +422,25 @@ impl<T: Coeff> MultiPoly<T> {
     /// `nvars` or they do not share one variable count.
     pub fn compose(&self, subs: &[MultiPoly<T>]) -> Result<Self, BezoutianError> {
         if subs.len() != self.nvars {
-            return Err(BezoutianError::DimensionMismatch { what: "number of substituted polynomials", expected: self.nvars, found: subs.len() });
+            return Err(BezoutianError::DimensionMismatch {
+                what: "number of substituted polynomials",
+                expected: self.nvars,
+                found: subs.len(),
+            });
         }
         let m = subs.first().map_or(0, |s| s.nvars);
         if let Some(s) = subs.iter().find(|s| s.nvars != m) {
-            return Err(BezoutianError::DimensionMismatch { what: "substituted polynomial variable count", expected: m, found: s.nvars });
+            return Err(BezoutianError::DimensionMismatch {
+                what: "substituted polynomial variable count",
+                expected: m,
+                found: s.nvars,
+            });
         }
         // powers cache
-        let mut powers: Vec<Vec<MultiPoly<T>>> = subs.iter().map(|s| vec![MultiPoly::constant(m, T::one()), s.clone()]).collect();
+        let mut powers: Vec<Vec<MultiPoly<T>>> = subs
+            .iter()
+            .map(|s| vec![MultiPoly::constant(m, T::one()), s.clone()])
+            .collect();
         let mut out = Self::zero(m);
         for (e, c) in &self.terms {
             let mut t = MultiPoly::constant(m, c.clone());
@@ -423,7 +473,10 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::BadVariable`] if `i >= nvars`.
     pub fn as_univariate_in(&self, i: usize) -> Result<Vec<MultiPoly<T>>, BezoutianError> {
         if i >= self.nvars {
-            return Err(BezoutianError::BadVariable { index: i, detail: "variable index out of range" });
+            return Err(BezoutianError::BadVariable {
+                index: i,
+                detail: "variable index out of range",
+            });
         }
         let d = self.degree_in(i).map_or(0, |d| d as usize + 1);
         let mut out = vec![Self::zero(self.nvars); d];
@@ -447,13 +500,19 @@ impl<T: Coeff> MultiPoly<T> {
     /// [`BezoutianError::BadVariable`] if `i` is out of range or another variable occurs.
     pub fn to_univariate(&self, i: usize) -> Result<UniPoly<T>, BezoutianError> {
         if i >= self.nvars {
-            return Err(BezoutianError::BadVariable { index: i, detail: "variable index out of range" });
+            return Err(BezoutianError::BadVariable {
+                index: i,
+                detail: "variable index out of range",
+            });
         }
         let d = self.degree_in(i).map_or(0, |d| d as usize + 1);
         let mut v = vec![T::zero(); d];
         for (e, c) in &self.terms {
             if e.iter().enumerate().any(|(j, &k)| j != i && k > 0) {
-                return Err(BezoutianError::BadVariable { index: i, detail: "other variables occur" });
+                return Err(BezoutianError::BadVariable {
+                    index: i,
+                    detail: "other variables occur",
+                });
             }
             v[e[i] as usize] = c.clone();
         }
@@ -563,17 +622,18 @@ mod tests {
         let (u, v) = (0.7, -1.3);
         assert!((q.eval(&[u, v]).unwrap() - p.eval(&[u + v, u - v]).unwrap()).abs() < 1e-12);
         let dp = p.partial(1).unwrap();
-        assert_eq!(dp, MultiPoly::from_terms(2, vec![(vec![2, 0], 1.0), (vec![0, 2], -3.0)]).unwrap());
+        assert_eq!(
+            dp,
+            MultiPoly::from_terms(2, vec![(vec![2, 0], 1.0), (vec![0, 2], -3.0)]).unwrap()
+        );
         assert!(p.partial(2).is_err());
-        let back: MultiPoly<f64> = p
-            .as_univariate_in(0)
-            .unwrap()
-            .iter()
-            .enumerate()
-            .fold(MultiPoly::zero(2), |acc, (k, c)| {
+        let back: MultiPoly<f64> = p.as_univariate_in(0).unwrap().iter().enumerate().fold(
+            MultiPoly::zero(2),
+            |acc, (k, c)| {
                 let xk = MultiPoly::from_terms(2, vec![(vec![k as u32, 0], 1.0)]).unwrap();
                 &acc + &(c * &xk)
-            });
+            },
+        );
         assert_eq!(back, p);
     }
 }

@@ -14,7 +14,11 @@ enum Tok {
 }
 
 fn perr(line: usize, column: usize, message: impl Into<String>) -> BezoutianError {
-    BezoutianError::Parse { line, column, message: message.into() }
+    BezoutianError::Parse {
+        line,
+        column,
+        message: message.into(),
+    }
 }
 
 fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
@@ -33,14 +37,23 @@ fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
             }
             let mut exp: i64 = 0;
             let text: String = cs[st..i].iter().collect();
-            if i < cs.len() && (cs[i] == 'e' || cs[i] == 'E') && i + 1 < cs.len() && (cs[i + 1].is_ascii_digit() || ((cs[i + 1] == '-' || cs[i + 1] == '+') && i + 2 < cs.len() && cs[i + 2].is_ascii_digit())) {
+            if i < cs.len()
+                && (cs[i] == 'e' || cs[i] == 'E')
+                && i + 1 < cs.len()
+                && (cs[i + 1].is_ascii_digit()
+                    || ((cs[i + 1] == '-' || cs[i + 1] == '+')
+                        && i + 2 < cs.len()
+                        && cs[i + 2].is_ascii_digit()))
+            {
                 let es = i + 1;
                 i += 2;
                 while i < cs.len() && cs[i].is_ascii_digit() {
                     i += 1;
                 }
                 let et: String = cs[es..i].iter().collect();
-                exp = et.parse().map_err(|_| perr(line, col, format!("bad exponent in number '{text}e{et}'")))?;
+                exp = et.parse().map_err(|_| {
+                    perr(line, col, format!("bad exponent in number '{text}e{et}'"))
+                })?;
                 if exp.abs() > 4000 {
                     return Err(perr(line, col, "decimal exponent too large"));
                 }
@@ -52,7 +65,9 @@ fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
                 return Err(perr(line, col, format!("malformed number '{text}'")));
             }
             let digits = format!("{ip}{fp}");
-            let mant: BigInt = digits.parse().map_err(|_| perr(line, col, format!("malformed number '{text}'")))?;
+            let mant: BigInt = digits
+                .parse()
+                .map_err(|_| perr(line, col, format!("malformed number '{text}'")))?;
             let e10 = exp - fp.len() as i64;
             let ten = BigInt::from(10);
             let val = if e10 >= 0 {
@@ -99,16 +114,28 @@ impl Parser<'_> {
         let n = self.vars.len();
         let mut acc = MultiPoly::zero(n);
         let mut sign = match self.peek() {
-            Some(Tok::Op('-')) => { self.pos += 1; -1 }
-            Some(Tok::Op('+')) => { self.pos += 1; 1 }
+            Some(Tok::Op('-')) => {
+                self.pos += 1;
+                -1
+            }
+            Some(Tok::Op('+')) => {
+                self.pos += 1;
+                1
+            }
             _ => 1,
         };
         loop {
             let t = self.term(depth)?;
             acc = if sign > 0 { &acc + &t } else { &acc - &t };
             match self.peek() {
-                Some(Tok::Op('+')) => { self.pos += 1; sign = 1; }
-                Some(Tok::Op('-')) => { self.pos += 1; sign = -1; }
+                Some(Tok::Op('+')) => {
+                    self.pos += 1;
+                    sign = 1;
+                }
+                Some(Tok::Op('-')) => {
+                    self.pos += 1;
+                    sign = -1;
+                }
                 _ => return Ok(acc),
             }
         }
@@ -128,7 +155,13 @@ impl Parser<'_> {
                     let f = self.power(depth)?;
                     let c = match f.terms().next() {
                         Some((e, c)) if f.len() == 1 && e.iter().all(|&k| k == 0) => c.clone(),
-                        _ => return Err(perr(self.line, col, "can only divide by a non-zero constant")),
+                        _ => {
+                            return Err(perr(
+                                self.line,
+                                col,
+                                "can only divide by a non-zero constant",
+                            ));
+                        }
                     };
                     acc = acc.scale(&(BigRational::one() / c));
                 }
@@ -142,11 +175,25 @@ impl Parser<'_> {
             self.pos += 1;
             let col = self.col();
             let k = match self.peek() {
-                Some(Tok::Num(v)) if v.is_integer() && *v >= BigRational::zero() && *v <= BigRational::from_integer(64.into()) => v.to_integer(),
-                _ => return Err(perr(self.line, col, "exponent must be an integer literal between 0 and 64")),
+                Some(Tok::Num(v))
+                    if v.is_integer()
+                        && *v >= BigRational::zero()
+                        && *v <= BigRational::from_integer(64.into()) =>
+                {
+                    v.to_integer()
+                }
+                _ => {
+                    return Err(perr(
+                        self.line,
+                        col,
+                        "exponent must be an integer literal between 0 and 64",
+                    ));
+                }
             };
             self.pos += 1;
-            let k: u32 = k.try_into().map_err(|_| perr(self.line, col, "exponent out of range"))?;
+            let k: u32 = k
+                .try_into()
+                .map_err(|_| perr(self.line, col, "exponent out of range"))?;
             let mut r = MultiPoly::constant(self.vars.len(), BigRational::one());
             for _ in 0..k {
                 r = &r * &base;
@@ -159,17 +206,27 @@ impl Parser<'_> {
         let n = self.vars.len();
         let col = self.col();
         match self.peek().cloned() {
-            Some(Tok::Num(v)) => { self.pos += 1; Ok(MultiPoly::constant(n, v)) }
+            Some(Tok::Num(v)) => {
+                self.pos += 1;
+                Ok(MultiPoly::constant(n, v))
+            }
             Some(Tok::Ident(name)) => {
                 self.pos += 1;
-                let i = self.vars.iter().position(|v| *v == name).ok_or_else(|| perr(self.line, col, "unknown variable"))?;
+                let i = self
+                    .vars
+                    .iter()
+                    .position(|v| *v == name)
+                    .ok_or_else(|| perr(self.line, col, "unknown variable"))?;
                 MultiPoly::var(n, i)
             }
             Some(Tok::Op('(')) => {
                 self.pos += 1;
                 let e = self.expr(depth + 1)?;
                 match self.peek() {
-                    Some(Tok::Op(')')) => { self.pos += 1; Ok(e) }
+                    Some(Tok::Op(')')) => {
+                        self.pos += 1;
+                        Ok(e)
+                    }
                     _ => Err(perr(self.line, self.col(), "expected ')'")),
                 }
             }
@@ -200,7 +257,9 @@ impl Parser<'_> {
 ///
 /// # Errors
 /// [`BezoutianError::Parse`] naming the 1-based line and column.
-pub fn parse_system(text: &str) -> Result<(Vec<String>, Vec<MultiPoly<BigRational>>), BezoutianError> {
+pub fn parse_system(
+    text: &str,
+) -> Result<(Vec<String>, Vec<MultiPoly<BigRational>>), BezoutianError> {
     let mut lines = Vec::new();
     let mut vars: Vec<String> = Vec::new();
     for (k, l) in text.lines().enumerate() {
@@ -220,10 +279,20 @@ pub fn parse_system(text: &str) -> Result<(Vec<String>, Vec<MultiPoly<BigRationa
     }
     let mut polys = Vec::new();
     for (line, end_col, toks) in &lines {
-        let mut p = Parser { toks, pos: 0, line: *line, vars: &vars, end_col: *end_col };
+        let mut p = Parser {
+            toks,
+            pos: 0,
+            line: *line,
+            vars: &vars,
+            end_col: *end_col,
+        };
         let e = p.expr(0)?;
         if p.pos != toks.len() {
-            return Err(perr(*line, p.col(), "unexpected token after the polynomial"));
+            return Err(perr(
+                *line,
+                p.col(),
+                "unexpected token after the polynomial",
+            ));
         }
         polys.push(e);
     }
@@ -241,8 +310,14 @@ mod tests {
         let (v, p) = parse_system("1.5*x^2 - 3*x*y + 2\n(-0.25)*t1^2*t2").unwrap();
         assert_eq!(v, vec!["x", "y", "t1", "t2"]);
         let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
-        assert_eq!(p[0].eval(&[q(1, 1), q(1, 1), q(0, 1), q(0, 1)]).unwrap(), q(1, 2));
-        assert_eq!(p[1].eval(&[q(0, 1), q(0, 1), q(2, 1), q(1, 1)]).unwrap(), q(-1, 1));
+        assert_eq!(
+            p[0].eval(&[q(1, 1), q(1, 1), q(0, 1), q(0, 1)]).unwrap(),
+            q(1, 2)
+        );
+        assert_eq!(
+            p[1].eval(&[q(0, 1), q(0, 1), q(2, 1), q(1, 1)]).unwrap(),
+            q(-1, 1)
+        );
         for bad in ["x**2", "x^y", "(x", "x / y", "2..3", "x $ 1", "x^100", ""] {
             assert!(parse_system(bad).is_err(), "{bad}");
         }

@@ -126,16 +126,26 @@ pub fn univariate_roots(p: &UniPoly<f64>, opts: &RootOptions) -> Result<Vec<Root
 ///
 /// # Errors
 /// As [`univariate_roots`].
-pub fn complex_roots(coeffs: &[Complex64], opts: &RootOptions) -> Result<Vec<Root>, BezoutianError> {
-    if coeffs.iter().any(|c| !c.re.is_finite() || !c.im.is_finite()) {
-        return Err(BezoutianError::NonFinite { what: "polynomial coefficients" });
+pub fn complex_roots(
+    coeffs: &[Complex64],
+    opts: &RootOptions,
+) -> Result<Vec<Root>, BezoutianError> {
+    if coeffs
+        .iter()
+        .any(|c| !c.re.is_finite() || !c.im.is_finite())
+    {
+        return Err(BezoutianError::NonFinite {
+            what: "polynomial coefficients",
+        });
     }
     let mut c: Vec<Complex64> = coeffs.to_vec();
     while c.last().is_some_and(|z| *z == Complex64::new(0.0, 0.0)) {
         c.pop();
     }
     if c.is_empty() {
-        return Err(BezoutianError::ZeroPolynomial { what: "polynomial passed to the root finder" });
+        return Err(BezoutianError::ZeroPolynomial {
+            what: "polynomial passed to the root finder",
+        });
     }
     let scale = c.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let mut k = 0;
@@ -194,7 +204,9 @@ pub fn complex_roots(coeffs: &[Complex64], opts: &RootOptions) -> Result<Vec<Roo
 /// empty, [`BezoutianError::Linalg`] if faer fails.
 pub fn companion_eigenvalues(q: &[Complex64]) -> Result<Vec<Complex64>, BezoutianError> {
     let Some(lead) = q.last().copied().filter(|l| l.norm() > 0.0) else {
-        return Err(BezoutianError::ZeroPolynomial { what: "companion matrix leading coefficient" });
+        return Err(BezoutianError::ZeroPolynomial {
+            what: "companion matrix leading coefficient",
+        });
     };
     let m = q.len() - 1;
     if m == 0 {
@@ -388,7 +400,11 @@ fn aberth(q: &[Complex64], z: &mut [Complex64], max_iter: usize) {
                 }
             }
             let denom = Complex64::new(1.0, 0.0) - ratio * s;
-            let step = if denom.norm() > 0.0 { ratio / denom } else { ratio };
+            let step = if denom.norm() > 0.0 {
+                ratio / denom
+            } else {
+                ratio
+            };
             if !(step.re.is_finite() && step.im.is_finite()) {
                 frozen[i] = true;
                 continue;
@@ -413,7 +429,12 @@ fn derive(q: &[Complex64], k: usize) -> Vec<Complex64> {
         if v.len() <= 1 {
             return vec![Complex64::new(0.0, 0.0)];
         }
-        v = v.iter().enumerate().skip(1).map(|(i, c)| c * i as f64).collect();
+        v = v
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(i, c)| c * i as f64)
+            .collect();
     }
     v
 }
@@ -424,7 +445,9 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
     let mut groups: Vec<Vec<Complex64>> = z.iter().map(|w| vec![*w]).collect();
     let mean = |g: &[Complex64]| g.iter().sum::<Complex64>() / g.len() as f64;
     let mut rejected: Vec<(Complex64, Complex64)> = Vec::new();
-    let merge_tol = opts.cluster_residual_tol.max(4.0 * q.len() as f64 * f64::EPSILON);
+    let merge_tol = opts
+        .cluster_residual_tol
+        .max(4.0 * q.len() as f64 * f64::EPSILON);
     loop {
         let means: Vec<Complex64> = groups.iter().map(|g| mean(g)).collect();
         let mut best: Option<(f64, usize, usize)> = None;
@@ -435,7 +458,9 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
                 if d > opts.cluster_tol * s {
                     continue;
                 }
-                if rejected.iter().any(|&(x, y)| (x == means[a] && y == means[b]) || (x == means[b] && y == means[a])) {
+                if rejected.iter().any(|&(x, y)| {
+                    (x == means[a] && y == means[b]) || (x == means[b] && y == means[a])
+                }) {
                     continue;
                 }
                 let r = d / s.max(f64::MIN_POSITIVE);
@@ -471,7 +496,9 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
                     if !(cand.re.is_finite() && cand.im.is_finite()) {
                         break;
                     }
-                    if backward_error(&d, cand) < be && (cand - c).norm() <= radius.max(f64::EPSILON * c.norm()) {
+                    if backward_error(&d, cand) < be
+                        && (cand - c).norm() <= radius.max(f64::EPSILON * c.norm())
+                    {
                         c = cand;
                     } else {
                         break;
@@ -514,15 +541,26 @@ mod tests {
     #[test]
     fn both_methods_find_simple_roots() {
         let planted: Vec<Complex64> = (0..9)
-            .map(|k| Complex64::new(0.3 * k as f64 - 1.1, if k % 3 == 0 { 0.0 } else { 0.2 * k as f64 }))
+            .map(|k| {
+                Complex64::new(
+                    0.3 * k as f64 - 1.1,
+                    if k % 3 == 0 { 0.0 } else { 0.2 * k as f64 },
+                )
+            })
             .collect();
         let q = from_roots(&planted);
         for method in [RootMethod::Aberth, RootMethod::Companion] {
-            let opts = RootOptions { method, ..Default::default() };
+            let opts = RootOptions {
+                method,
+                ..Default::default()
+            };
             let r = complex_roots(&q, &opts).unwrap();
             assert_eq!(r.len(), 9, "{method:?}");
             for p in &planted {
-                let best = r.iter().map(|x| (x.value - p).norm()).fold(f64::INFINITY, f64::min);
+                let best = r
+                    .iter()
+                    .map(|x| (x.value - p).norm())
+                    .fold(f64::INFINITY, f64::min);
                 assert!(best < 1e-10, "{method:?} {p} {best}");
             }
         }
@@ -535,17 +573,31 @@ mod tests {
         all.push(Complex64::new(-1.0, 0.0));
         let q = from_roots(&all);
         for method in [RootMethod::Aberth, RootMethod::Companion] {
-            let r = complex_roots(&q, &RootOptions { method, ..Default::default() }).unwrap();
+            let r = complex_roots(
+                &q,
+                &RootOptions {
+                    method,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
             assert_eq!(r.len(), 2, "{method:?} {r:?}");
             let four = r.iter().find(|x| x.multiplicity == 4).unwrap();
-            assert!((four.value - Complex64::new(2.0, 0.0)).norm() < 1e-9, "{four:?}");
+            assert!(
+                (four.value - Complex64::new(2.0, 0.0)).norm() < 1e-9,
+                "{four:?}"
+            );
             assert!(four.is_real);
         }
     }
 
     #[test]
     fn close_distinct_roots_are_not_merged() {
-        let q = from_roots(&[Complex64::new(1.0, 0.0), Complex64::new(1.0 + 1e-5, 0.0), Complex64::new(3.0, 0.0)]);
+        let q = from_roots(&[
+            Complex64::new(1.0, 0.0),
+            Complex64::new(1.0 + 1e-5, 0.0),
+            Complex64::new(3.0, 0.0),
+        ]);
         let r = complex_roots(&q, &RootOptions::default()).unwrap();
         assert_eq!(r.len(), 3, "{r:?}");
     }
@@ -554,13 +606,28 @@ mod tests {
     fn zero_polynomial_and_constants() {
         assert!(complex_roots(&[], &RootOptions::default()).is_err());
         assert!(complex_roots(&[Complex64::new(f64::NAN, 0.0)], &RootOptions::default()).is_err());
-        assert!(complex_roots(&[Complex64::new(2.0, 0.0)], &RootOptions::default()).unwrap().is_empty());
+        assert!(
+            complex_roots(&[Complex64::new(2.0, 0.0)], &RootOptions::default())
+                .unwrap()
+                .is_empty()
+        );
     }
 
     #[test]
     fn wide_dynamic_range() {
-        let q = from_roots(&[Complex64::new(1e-6, 0.0), Complex64::new(1.0, 0.0), Complex64::new(1e6, 0.0)]);
-        let r = complex_roots(&q, &RootOptions { zero_coeff_tol: 0.0, ..Default::default() }).unwrap();
+        let q = from_roots(&[
+            Complex64::new(1e-6, 0.0),
+            Complex64::new(1.0, 0.0),
+            Complex64::new(1e6, 0.0),
+        ]);
+        let r = complex_roots(
+            &q,
+            &RootOptions {
+                zero_coeff_tol: 0.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         assert_eq!(r.len(), 3);
         for (x, want) in r.iter().zip([1e-6, 1.0, 1e6]) {
             assert!((x.value.re - want).abs() <= 1e-9 * want, "{x:?}");

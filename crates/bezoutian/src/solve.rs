@@ -3,7 +3,7 @@
 use crate::dixon::numeric_dixon_minor;
 use crate::error::BezoutianError;
 use crate::multi::MultiPoly;
-use crate::roots::{complex_roots, RootOptions};
+use crate::roots::{RootOptions, complex_roots};
 use faer::Mat;
 use num_complex::Complex64;
 
@@ -105,7 +105,11 @@ fn max_residual(ps: &[MultiPoly<Complex64>], x: &[Complex64]) -> f64 {
 }
 
 fn dist(a: &[Complex64], b: &[Complex64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).norm_sqr()).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm_sqr())
+        .sum::<f64>()
+        .sqrt()
 }
 fn norm(a: &[Complex64]) -> f64 {
     a.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt()
@@ -138,22 +142,39 @@ fn norm(a: &[Complex64]) -> f64 {
 /// if every attempted change of variables gives a degenerate Dixon matrix,
 /// [`BezoutianError::DimensionMismatch`] / [`BezoutianError::ZeroPolynomial`] /
 /// [`BezoutianError::NonFinite`] for malformed input, [`BezoutianError::Linalg`] if faer fails.
-pub fn solve_system(polys: &[MultiPoly<f64>], opts: &SolveOptions) -> Result<Vec<SystemRoot>, BezoutianError> {
+pub fn solve_system(
+    polys: &[MultiPoly<f64>],
+    opts: &SolveOptions,
+) -> Result<Vec<SystemRoot>, BezoutianError> {
     let n = polys.first().map_or(0, |p| p.nvars());
     if polys.is_empty() {
-        return Err(BezoutianError::ZeroPolynomial { what: "polynomial system" });
+        return Err(BezoutianError::ZeroPolynomial {
+            what: "polynomial system",
+        });
     }
     if polys.len() != n {
-        return Err(BezoutianError::DimensionMismatch { what: "number of polynomials of a square system (= number of variables)", expected: n, found: polys.len() });
+        return Err(BezoutianError::DimensionMismatch {
+            what: "number of polynomials of a square system (= number of variables)",
+            expected: n,
+            found: polys.len(),
+        });
     }
     if let Some(p) = polys.iter().find(|p| p.nvars() != n) {
-        return Err(BezoutianError::DimensionMismatch { what: "variable count of the polynomials", expected: n, found: p.nvars() });
+        return Err(BezoutianError::DimensionMismatch {
+            what: "variable count of the polynomials",
+            expected: n,
+            found: p.nvars(),
+        });
     }
     if polys.iter().any(|p| p.is_zero()) {
-        return Err(BezoutianError::ZeroPolynomial { what: "an equation of the system" });
+        return Err(BezoutianError::ZeroPolynomial {
+            what: "an equation of the system",
+        });
     }
     if polys.iter().any(|p| p.terms().any(|(_, c)| !c.is_finite())) {
-        return Err(BezoutianError::NonFinite { what: "system coefficients" });
+        return Err(BezoutianError::NonFinite {
+            what: "system coefficients",
+        });
     }
     let orig: Vec<MultiPoly<Complex64>> = polys
         .iter()
@@ -165,7 +186,11 @@ pub fn solve_system(polys: &[MultiPoly<f64>], opts: &SolveOptions) -> Result<Vec
     let mut rng = Rng(opts.seed);
     let mut last_err = None;
     for _ in 0..opts.attempts.max(1) {
-        let q = if opts.random_linear_form { random_orthogonal(n, &mut rng) } else { identity(n) };
+        let q = if opts.random_linear_form {
+            random_orthogonal(n, &mut rng)
+        } else {
+            identity(n)
+        };
         let subs: Vec<MultiPoly<Complex64>> = (0..n)
             .map(|i| {
                 let terms = (0..n)
@@ -178,12 +203,22 @@ pub fn solve_system(polys: &[MultiPoly<f64>], opts: &SolveOptions) -> Result<Vec
                 MultiPoly::from_terms(n, terms)
             })
             .collect::<Result<_, _>>()?;
-        let g: Vec<MultiPoly<Complex64>> = orig.iter().map(|p| p.compose(&subs)).collect::<Result<_, _>>()?;
+        let g: Vec<MultiPoly<Complex64>> = orig
+            .iter()
+            .map(|p| p.compose(&subs))
+            .collect::<Result<_, _>>()?;
         match solve_square(&g, opts, &mut rng, 0) {
             Ok(pts) => {
                 let mapped: Vec<(Vec<Complex64>, usize)> = pts
                     .into_iter()
-                    .map(|(u, m)| ((0..n).map(|i| (0..n).map(|j| u[j] * q[i][j]).sum()).collect(), m))
+                    .map(|(u, m)| {
+                        (
+                            (0..n)
+                                .map(|i| (0..n).map(|j| u[j] * q[i][j]).sum())
+                                .collect(),
+                            m,
+                        )
+                    })
                     .collect();
                 return Ok(finish(&orig, mapped, opts));
             }
@@ -194,11 +229,15 @@ pub fn solve_system(polys: &[MultiPoly<f64>], opts: &SolveOptions) -> Result<Vec
             break;
         }
     }
-    Err(last_err.unwrap_or(BezoutianError::ZeroPolynomial { what: "polynomial system" }))
+    Err(last_err.unwrap_or(BezoutianError::ZeroPolynomial {
+        what: "polynomial system",
+    }))
 }
 
 fn identity(n: usize) -> Vec<Vec<f64>> {
-    (0..n).map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect()).collect()
+    (0..n)
+        .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+        .collect()
 }
 
 fn random_orthogonal(n: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
@@ -217,11 +256,18 @@ fn random_orthogonal(n: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
             cols.push(v.into_iter().map(|x| x / nv).collect());
         }
     }
-    (0..n).map(|i| (0..n).map(|j| cols[j][i]).collect()).collect()
+    (0..n)
+        .map(|i| (0..n).map(|j| cols[j][i]).collect())
+        .collect()
 }
 
 /// Solves `k` polynomials in `k` variables; points with multiplicities.
-fn solve_square(g: &[MultiPoly<Complex64>], opts: &SolveOptions, rng: &mut Rng, depth: usize) -> Result<Vec<(Vec<Complex64>, usize)>, BezoutianError> {
+fn solve_square(
+    g: &[MultiPoly<Complex64>],
+    opts: &SolveOptions,
+    rng: &mut Rng,
+    depth: usize,
+) -> Result<Vec<(Vec<Complex64>, usize)>, BezoutianError> {
     let k = g.len();
     if k == 1 {
         let p = g[0].to_univariate(0)?;
@@ -229,16 +275,26 @@ fn solve_square(g: &[MultiPoly<Complex64>], opts: &SolveOptions, rng: &mut Rng, 
             return Ok(Vec::new());
         }
         let r = complex_roots(p.coeffs(), &opts.roots)?;
-        return Ok(r.into_iter().map(|r| (vec![r.value], r.multiplicity)).collect());
+        return Ok(r
+            .into_iter()
+            .map(|r| (vec![r.value], r.multiplicity))
+            .collect());
     }
     let hidden = k - 1;
     let elim: Vec<usize> = (0..hidden).collect();
     let (m, h) = numeric_dixon_minor(g, &elim, opts.rank_tol)?;
-    let eig = if h == Some(hidden) { hidden_eigenvalues(&m.coefficient_matrices(), m.size(), opts)? } else { Vec::new() };
+    let eig = if h == Some(hidden) {
+        hidden_eigenvalues(&m.coefficient_matrices(), m.size(), opts)?
+    } else {
+        Vec::new()
+    };
     // cluster eigenvalues
     let mut clusters: Vec<Vec<Complex64>> = Vec::new();
     for z in eig {
-        match clusters.iter_mut().find(|c| (c[0] - z).norm() <= opts.merge_tol * z.norm().max(1.0)) {
+        match clusters
+            .iter_mut()
+            .find(|c| (c[0] - z).norm() <= opts.merge_tol * z.norm().max(1.0))
+        {
             Some(c) => c.push(z),
             None => clusters.push(vec![z]),
         }
@@ -251,14 +307,20 @@ fn solve_square(g: &[MultiPoly<Complex64>], opts: &SolveOptions, rng: &mut Rng, 
         for &z in &c {
             let sub: Vec<MultiPoly<Complex64>> = g
                 .iter()
-                .map(|p| p.substitute_value(hidden, &z).and_then(|q| q.drop_var(hidden)))
+                .map(|p| {
+                    p.substitute_value(hidden, &z)
+                        .and_then(|q| q.drop_var(hidden))
+                })
                 .collect::<Result<_, _>>()?;
             // Below the top level a degenerate sub-system belongs to a spurious eigenvalue
             // (an extraneous factor of the Dixon minor or a random combination sharing a
             // component): it yields no isolated point. At the top level it is reported.
             let pts = match solve_over(&sub, opts, rng, depth + 1) {
                 Ok(p) => p,
-                Err(BezoutianError::IdenticallyVanishingResultant { .. } | BezoutianError::KsyConditionFailed { .. }) if depth > 0 => Vec::new(),
+                Err(
+                    BezoutianError::IdenticallyVanishingResultant { .. }
+                    | BezoutianError::KsyConditionFailed { .. },
+                ) if depth > 0 => Vec::new(),
                 Err(e) => return Err(e),
             };
             for mut pt in pts {
@@ -282,34 +344,54 @@ fn solve_square(g: &[MultiPoly<Complex64>], opts: &SolveOptions, rng: &mut Rng, 
             continue;
         }
         let per = (c.len() / found.len()).max(1);
-        out.extend(found.into_iter().map(|(p, cnt)| (p.iter().map(|v| v / cnt as f64).collect(), per)));
+        out.extend(
+            found
+                .into_iter()
+                .map(|(p, cnt)| (p.iter().map(|v| v / cnt as f64).collect(), per)),
+        );
     }
     Ok(out)
 }
 
 /// Distinct common solutions of `m >= k` polynomials in `k` variables.
-fn solve_over(h: &[MultiPoly<Complex64>], opts: &SolveOptions, rng: &mut Rng, depth: usize) -> Result<Vec<Vec<Complex64>>, BezoutianError> {
+fn solve_over(
+    h: &[MultiPoly<Complex64>],
+    opts: &SolveOptions,
+    rng: &mut Rng,
+    depth: usize,
+) -> Result<Vec<Vec<Complex64>>, BezoutianError> {
     let k = h.first().map_or(0, |p| p.nvars());
     if h.iter().all(|p| p.max_coeff() <= 1e-10) {
         return Err(BezoutianError::IdenticallyVanishingResultant {
-            detail: "at a root of the hidden variable every equation vanishes identically in the others".into(),
+            detail:
+                "at a root of the hidden variable every equation vanishes identically in the others"
+                    .into(),
         });
     }
     if k == 0 {
-        let ok = h.iter().all(|p| p.eval_c64(&[]).map(|v| v.norm()).unwrap_or(f64::INFINITY) <= opts.accept_tol);
+        let ok = h
+            .iter()
+            .all(|p| p.eval_c64(&[]).map(|v| v.norm()).unwrap_or(f64::INFINITY) <= opts.accept_tol);
         return Ok(if ok { vec![Vec::new()] } else { Vec::new() });
     }
     let square: Vec<MultiPoly<Complex64>> = if h.len() == k {
         h.to_vec()
     } else {
         (0..k)
-            .map(|_| h.iter().fold(MultiPoly::zero(k), |acc, p| &acc + &p.scale(&rng.c())))
+            .map(|_| {
+                h.iter()
+                    .fold(MultiPoly::zero(k), |acc, p| &acc + &p.scale(&rng.c()))
+            })
             .collect()
     };
     let pts = solve_square(&square, opts, rng, depth)?;
     let mut out: Vec<Vec<Complex64>> = Vec::new();
     for (p, _) in pts {
-        if max_residual(h, &p) <= opts.accept_tol && !out.iter().any(|q| dist(q, &p) <= opts.merge_tol * norm(&p).max(1.0)) {
+        if max_residual(h, &p) <= opts.accept_tol
+            && !out
+                .iter()
+                .any(|q| dist(q, &p) <= opts.merge_tol * norm(&p).max(1.0))
+        {
             out.push(p);
         }
     }
@@ -318,12 +400,21 @@ fn solve_over(h: &[MultiPoly<Complex64>], opts: &SolveOptions, rng: &mut Rng, de
 
 /// Finite eigenvalues of the matrix polynomial `sum_k M_k x^k` (row-major `r x r`
 /// coefficient matrices) via the block companion pencil and faer's QZ.
-fn hidden_eigenvalues(mk: &[Vec<Complex64>], r: usize, opts: &SolveOptions) -> Result<Vec<Complex64>, BezoutianError> {
+fn hidden_eigenvalues(
+    mk: &[Vec<Complex64>],
+    r: usize,
+    opts: &SolveOptions,
+) -> Result<Vec<Complex64>, BezoutianError> {
     if mk.len() < 2 {
         return Ok(Vec::new());
     }
     let d = mk.len() - 1;
-    let scale = mk.iter().flatten().map(|z| z.norm()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    let scale = mk
+        .iter()
+        .flatten()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
     let size = r * d;
     let mut a = Mat::<Complex64>::zeros(size, size);
     let mut b = Mat::<Complex64>::zeros(size, size);
@@ -341,7 +432,12 @@ fn hidden_eigenvalues(mk: &[Vec<Complex64>], r: usize, opts: &SolveOptions) -> R
             b[((d - 1) * r + i, (d - 1) * r + j)] = mk[d][i * r + j] / scale;
         }
     }
-    let ge = a.generalized_eigen(&b).map_err(|e| BezoutianError::Linalg { what: "generalized eigenproblem (QZ)", detail: format!("{e:?}") })?;
+    let ge = a
+        .generalized_eigen(&b)
+        .map_err(|e| BezoutianError::Linalg {
+            what: "generalized eigenproblem (QZ)",
+            detail: format!("{e:?}"),
+        })?;
     let sa = ge.S_a().column_vector();
     let sb = ge.S_b().column_vector();
     let mut out = Vec::new();
@@ -357,20 +453,37 @@ fn hidden_eigenvalues(mk: &[Vec<Complex64>], r: usize, opts: &SolveOptions) -> R
     Ok(out)
 }
 
-fn newton(f: &[MultiPoly<Complex64>], jac: &[Vec<MultiPoly<Complex64>>], x: &mut Vec<Complex64>, iters: usize) {
+fn newton(
+    f: &[MultiPoly<Complex64>],
+    jac: &[Vec<MultiPoly<Complex64>>],
+    x: &mut Vec<Complex64>,
+    iters: usize,
+) {
     let n = x.len();
     let mut res = max_residual(f, x);
     for _ in 0..iters {
         if res <= f64::EPSILON {
             break;
         }
-        let fx: Vec<Complex64> = f.iter().map(|p| p.eval_c64(x).unwrap_or_default()).collect();
-        let mut a: Vec<Vec<Complex64>> = jac.iter().map(|row| row.iter().map(|p| p.eval_c64(x).unwrap_or_default()).collect()).collect();
+        let fx: Vec<Complex64> = f
+            .iter()
+            .map(|p| p.eval_c64(x).unwrap_or_default())
+            .collect();
+        let mut a: Vec<Vec<Complex64>> = jac
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|p| p.eval_c64(x).unwrap_or_default())
+                    .collect()
+            })
+            .collect();
         let mut rhs = fx;
         // Gaussian elimination with partial pivoting
         let mut ok = true;
         for c in 0..n {
-            let p = (c..n).max_by(|&i, &j| a[i][c].norm().total_cmp(&a[j][c].norm())).unwrap_or(c);
+            let p = (c..n)
+                .max_by(|&i, &j| a[i][c].norm().total_cmp(&a[j][c].norm()))
+                .unwrap_or(c);
             if a[p][c].norm() == 0.0 {
                 ok = false;
                 break;
@@ -406,14 +519,28 @@ fn newton(f: &[MultiPoly<Complex64>], jac: &[Vec<MultiPoly<Complex64>>], x: &mut
     }
 }
 
-fn finish(orig: &[MultiPoly<Complex64>], pts: Vec<(Vec<Complex64>, usize)>, opts: &SolveOptions) -> Vec<SystemRoot> {
+fn finish(
+    orig: &[MultiPoly<Complex64>],
+    pts: Vec<(Vec<Complex64>, usize)>,
+    opts: &SolveOptions,
+) -> Vec<SystemRoot> {
     let n = orig.len();
-    let jac: Vec<Vec<MultiPoly<Complex64>>> = orig.iter().map(|p| (0..n).map(|j| p.partial(j).unwrap_or_else(|_| MultiPoly::zero(n))).collect()).collect();
+    let jac: Vec<Vec<MultiPoly<Complex64>>> = orig
+        .iter()
+        .map(|p| {
+            (0..n)
+                .map(|j| p.partial(j).unwrap_or_else(|_| MultiPoly::zero(n)))
+                .collect()
+        })
+        .collect();
     // polish each, then merge coincident ones
     let mut groups: Vec<(Vec<Vec<Complex64>>, usize)> = Vec::new();
     for (mut p, m) in pts {
         newton(orig, &jac, &mut p, opts.newton_iterations);
-        match groups.iter_mut().find(|(g, _)| dist(&g[0], &p) <= opts.merge_tol * norm(&p).max(1.0)) {
+        match groups
+            .iter_mut()
+            .find(|(g, _)| dist(&g[0], &p) <= opts.merge_tol * norm(&p).max(1.0))
+        {
             Some(g) => {
                 g.0.push(p);
                 g.1 += m;
@@ -424,7 +551,9 @@ fn finish(orig: &[MultiPoly<Complex64>], pts: Vec<(Vec<Complex64>, usize)>, opts
     let mut out = Vec::new();
     for (members, mult) in groups {
         let k = members.len() as f64;
-        let mut c: Vec<Complex64> = (0..n).map(|i| members.iter().map(|p| p[i]).sum::<Complex64>() / k).collect();
+        let mut c: Vec<Complex64> = (0..n)
+            .map(|i| members.iter().map(|p| p[i]).sum::<Complex64>() / k)
+            .collect();
         let radius = members.iter().map(|p| dist(p, &c)).fold(0.0, f64::max);
         if mult == 1 {
             newton(orig, &jac, &mut c, opts.newton_iterations);
@@ -440,7 +569,13 @@ fn finish(orig: &[MultiPoly<Complex64>], pts: Vec<(Vec<Complex64>, usize)>, opts
                 z.im = 0.0;
             }
         }
-        out.push(SystemRoot { coords: c, residual, multiplicity: mult, real_tolerance, is_real });
+        out.push(SystemRoot {
+            coords: c,
+            residual,
+            multiplicity: mult,
+            real_tolerance,
+            is_real,
+        });
     }
     out.sort_by(|a, b| {
         for (x, y) in a.coords.iter().zip(&b.coords) {

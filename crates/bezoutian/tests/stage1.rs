@@ -1,7 +1,7 @@
 //! The stage-1 system of method.md §2: two bidegree-(2,2) curves g_3, g_4 in (t1, t2).
 //! Named acceptance test: the degree-8 resultant factors as c t^4 (t^2 + 1)(t^2 - τ^2).
 
-use bezoutian::{cayley_bezout_matrix, univariate_roots, RootOptions, UniPoly};
+use bezoutian::{RootOptions, UniPoly, cayley_bezout_matrix, univariate_roots};
 use num_complex::Complex64;
 
 /// Coefficients (ascending powers of t2) of
@@ -50,7 +50,11 @@ fn planted_pair(t1: f64, t2: f64, w1a: f64, w1b: f64) -> ([UniPoly<f64>; 3], [Un
 
 #[test]
 fn stage1_resultant_factors_as_t4_t2p1_t2mtau2() {
-    for &(t1, t2, wa, wb) in &[(0.45, -0.3, -0.4, -2.9), (1.3, 0.8, 0.3, -3.1), (-0.2, 0.6, 0.3, -1.7)] {
+    for &(t1, t2, wa, wb) in &[
+        (0.45, -0.3, -0.4, -2.9),
+        (1.3, 0.8, 0.3, -3.1),
+        (-0.2, 0.6, 0.3, -1.7),
+    ] {
         let (g3, g4) = planted_pair(t1, t2, wa, wb);
         let b = cayley_bezout_matrix(&g3, &g4);
         assert_eq!(b.size(), 2);
@@ -60,19 +64,43 @@ fn stage1_resultant_factors_as_t4_t2p1_t2mtau2() {
         let c8 = c[8];
         let tau2 = t1 * t1;
         // c t^4 (t^2 + 1)(t^2 - τ^2) = c (t^8 + (1 - τ^2) t^6 - τ^2 t^4)
-        let want = [0.0, 0.0, 0.0, 0.0, -tau2 * c8, 0.0, (1.0 - tau2) * c8, 0.0, c8];
+        let want = [
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            -tau2 * c8,
+            0.0,
+            (1.0 - tau2) * c8,
+            0.0,
+            c8,
+        ];
         let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for (k, (got, w)) in c.iter().zip(want).enumerate() {
-            assert!((got - w).abs() <= 1e-12 * scale, "coefficient {k}: {got} vs {w} ({c:?})");
+            assert!(
+                (got - w).abs() <= 1e-12 * scale,
+                "coefficient {k}: {got} vs {w} ({c:?})"
+            );
         }
         // and by roots: 0 (x4), ±i, ±τ
         let roots = univariate_roots(&r, &RootOptions::default()).unwrap();
         assert_eq!(roots.len(), 5, "{roots:?}");
         assert_eq!(roots.iter().map(|r| r.multiplicity).sum::<usize>(), 8);
-        let zero = roots.iter().find(|r| r.value.norm() < 1e-12).expect("root 0");
+        let zero = roots
+            .iter()
+            .find(|r| r.value.norm() < 1e-12)
+            .expect("root 0");
         assert_eq!(zero.multiplicity, 4);
-        for want in [Complex64::new(0.0, 1.0), Complex64::new(0.0, -1.0), Complex64::new(t1, 0.0), Complex64::new(-t1, 0.0)] {
-            let hit = roots.iter().find(|r| (r.value - want).norm() < 1e-10 * want.norm()).unwrap_or_else(|| panic!("{want} in {roots:?}"));
+        for want in [
+            Complex64::new(0.0, 1.0),
+            Complex64::new(0.0, -1.0),
+            Complex64::new(t1, 0.0),
+            Complex64::new(-t1, 0.0),
+        ] {
+            let hit = roots
+                .iter()
+                .find(|r| (r.value - want).norm() < 1e-10 * want.norm())
+                .unwrap_or_else(|| panic!("{want} in {roots:?}"));
             assert_eq!(hit.multiplicity, 1);
             assert_eq!(hit.is_real, want.im == 0.0);
         }
@@ -97,7 +125,9 @@ fn stage1_imaginary_tau() {
         assert!(c[k].abs() <= 1e-13 * scale, "coefficient {k} = {}", c[k]);
     }
     // divide by t^4 (t^2+1): quotient t^2 - τ^2 times c8, remainder zero
-    let (q, rem) = r.div_rem(&UniPoly::new(vec![0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0])).unwrap();
+    let (q, rem) = r
+        .div_rem(&UniPoly::new(vec![0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0]))
+        .unwrap();
     assert!(rem.coeffs().iter().all(|x| x.abs() <= 1e-12 * scale));
     assert_eq!(q.degree(), Some(2));
     let tau2 = -q.coeff(0) / q.coeff(2);
@@ -105,7 +135,10 @@ fn stage1_imaginary_tau() {
     assert_eq!(roots.iter().map(|r| r.multiplicity).sum::<usize>(), 8);
     let tau = Complex64::new(tau2, 0.0).sqrt();
     for z in [tau, -tau] {
-        let hit = roots.iter().find(|r| (r.value - z).norm() < 1e-9 * z.norm().max(1.0)).unwrap();
+        let hit = roots
+            .iter()
+            .find(|r| (r.value - z).norm() < 1e-9 * z.norm().max(1.0))
+            .unwrap();
         assert_eq!(hit.is_real, tau2 > 0.0);
     }
 }

@@ -1,7 +1,7 @@
 //! Square systems: planted roots (property tests), no isolated solutions, exact vs numeric.
 use bezoutian::{
-    cayley_bezout_matrix, dixon_resultant_exact, dixon_resultant_numeric, rational_from_f64, solve_system, BezoutianError,
-    MultiPoly, SolveOptions, UniPoly,
+    BezoutianError, MultiPoly, SolveOptions, UniPoly, cayley_bezout_matrix, dixon_resultant_exact,
+    dixon_resultant_numeric, rational_from_f64, solve_system,
 };
 use num_complex::Complex64;
 use num_rational::BigRational;
@@ -31,7 +31,12 @@ fn check_roots(found: &[bezoutian::SystemRoot], want: &[(Vec<Complex64>, usize)]
         let scale = w.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
         let hit = found
             .iter()
-            .find(|r| r.coords.iter().zip(w).all(|(a, b)| (a - b).norm() <= 1e-9 * scale))
+            .find(|r| {
+                r.coords
+                    .iter()
+                    .zip(w)
+                    .all(|(a, b)| (a - b).norm() <= 1e-9 * scale)
+            })
             .unwrap_or_else(|| panic!("planted {w:?} not in {found:?}"));
         assert_eq!(hit.multiplicity, *m, "{hit:?}");
         assert_eq!(hit.is_real, w.iter().all(|z| z.im == 0.0), "{hit:?}");
@@ -104,16 +109,29 @@ fn no_isolated_solutions_is_a_typed_error() {
     let xy = MultiPoly::from_terms(2, vec![(vec![1, 1], 1.0)]).unwrap();
     let xy1 = MultiPoly::from_terms(2, vec![(vec![1, 1], 1.0), (vec![1, 0], -1.0)]).unwrap();
     for random in [true, false] {
-        let opts = SolveOptions { random_linear_form: random, ..Default::default() };
+        let opts = SolveOptions {
+            random_linear_form: random,
+            ..Default::default()
+        };
         let r = solve_system(&[xy.clone(), xy1.clone()], &opts);
-        assert!(matches!(r, Err(BezoutianError::IdenticallyVanishingResultant { .. })), "{r:?}");
+        assert!(
+            matches!(r, Err(BezoutianError::IdenticallyVanishingResultant { .. })),
+            "{r:?}"
+        );
     }
     // two polynomials sharing a curve: (x + y - 1)(x - 2), (x + y - 1)(y + 3)
-    let l = MultiPoly::from_terms(2, vec![(vec![1, 0], 1.0), (vec![0, 1], 1.0), (vec![0, 0], -1.0)]).unwrap();
+    let l = MultiPoly::from_terms(
+        2,
+        vec![(vec![1, 0], 1.0), (vec![0, 1], 1.0), (vec![0, 0], -1.0)],
+    )
+    .unwrap();
     let a = MultiPoly::from_terms(2, vec![(vec![1, 0], 1.0), (vec![0, 0], -2.0)]).unwrap();
     let b = MultiPoly::from_terms(2, vec![(vec![0, 1], 1.0), (vec![0, 0], 3.0)]).unwrap();
     let r = solve_system(&[&l * &a, &l * &b], &SolveOptions::default());
-    assert!(matches!(r, Err(BezoutianError::IdenticallyVanishingResultant { .. })), "{r:?}");
+    assert!(
+        matches!(r, Err(BezoutianError::IdenticallyVanishingResultant { .. })),
+        "{r:?}"
+    );
     // the Bézoutian itself reports it: f = y x, g = (y - 1) x in x with coefficients in y
     let f = [UniPoly::<f64>::zero(), UniPoly::new(vec![0.0, 1.0])];
     let g = [UniPoly::<f64>::zero(), UniPoly::new(vec![-1.0, 1.0])];
@@ -124,9 +142,17 @@ fn no_isolated_solutions_is_a_typed_error() {
 fn three_quadrics_at_the_bezout_bound() {
     // (x-1)(x-2) = 0, (y-1)(y+1) = 0, (z-3)(z+2) = 0 mixed by a rational change of equations
     let q = |e: [u32; 3], c: f64| (e.to_vec(), c);
-    let f1 = MultiPoly::from_terms(3, vec![q([2, 0, 0], 1.0), q([1, 0, 0], -3.0), q([0, 0, 0], 2.0)]).unwrap();
+    let f1 = MultiPoly::from_terms(
+        3,
+        vec![q([2, 0, 0], 1.0), q([1, 0, 0], -3.0), q([0, 0, 0], 2.0)],
+    )
+    .unwrap();
     let f2 = MultiPoly::from_terms(3, vec![q([0, 2, 0], 1.0), q([0, 0, 0], -1.0)]).unwrap();
-    let f3 = MultiPoly::from_terms(3, vec![q([0, 0, 2], 1.0), q([0, 0, 1], -1.0), q([0, 0, 0], -6.0)]).unwrap();
+    let f3 = MultiPoly::from_terms(
+        3,
+        vec![q([0, 0, 2], 1.0), q([0, 0, 1], -1.0), q([0, 0, 0], -6.0)],
+    )
+    .unwrap();
     let g1 = &f1 + &f2.scale(&0.5);
     let g2 = &f2 - &f3.scale(&0.25);
     let g3 = &(&f3 + &f1.scale(&2.0)) + &f2;
@@ -135,7 +161,14 @@ fn three_quadrics_at_the_bezout_bound() {
     for x in [1.0, 2.0] {
         for y in [1.0, -1.0] {
             for z in [3.0, -2.0] {
-                want.push((vec![Complex64::new(x, 0.0), Complex64::new(y, 0.0), Complex64::new(z, 0.0)], 1));
+                want.push((
+                    vec![
+                        Complex64::new(x, 0.0),
+                        Complex64::new(y, 0.0),
+                        Complex64::new(z, 0.0),
+                    ],
+                    1,
+                ));
             }
         }
     }
@@ -148,9 +181,12 @@ fn dixon_three_variables_exact_resultant_vanishes_at_common_root() {
     let r = |n: i64| BigRational::from_integer(n.into());
     let t = |e: [u32; 3], c: i64| (e.to_vec(), r(c));
     // x + y - a, x y - 2 a + 4, x^2 + y - a
-    let f = MultiPoly::from_terms(3, vec![t([1, 0, 0], 1), t([0, 1, 0], 1), t([0, 0, 1], -1)]).unwrap();
-    let g = MultiPoly::from_terms(3, vec![t([1, 1, 0], 1), t([0, 0, 1], -2), t([0, 0, 0], 4)]).unwrap();
-    let h = MultiPoly::from_terms(3, vec![t([2, 0, 0], 1), t([0, 1, 0], 1), t([0, 0, 1], -1)]).unwrap();
+    let f =
+        MultiPoly::from_terms(3, vec![t([1, 0, 0], 1), t([0, 1, 0], 1), t([0, 0, 1], -1)]).unwrap();
+    let g =
+        MultiPoly::from_terms(3, vec![t([1, 1, 0], 1), t([0, 0, 1], -2), t([0, 0, 0], 4)]).unwrap();
+    let h =
+        MultiPoly::from_terms(3, vec![t([2, 0, 0], 1), t([0, 1, 0], 1), t([0, 0, 1], -1)]).unwrap();
     let res = dixon_resultant_exact(&[f, g, h], &[0, 1]).unwrap();
     assert_eq!(res.hidden, Some(2));
     assert_eq!(res.resultant.eval(&r(3)), r(0));
@@ -162,14 +198,36 @@ fn stage1_curves_through_the_solver() {
     // g(t1,t2) = A t1²(1+t2²) + B t2²(1+t1²) + C (t1² t2² + t1 t2), A = w1(w1+1), B = w2(w2+1), C = 2 w1 w2
     let g = |w1: f64, w2: f64| {
         let (a, b, c) = (w1 * (w1 + 1.0), w2 * (w2 + 1.0), 2.0 * w1 * w2);
-        MultiPoly::from_terms(2, vec![(vec![2, 0], a), (vec![2, 2], a + b + c), (vec![0, 2], b), (vec![1, 1], c)]).unwrap()
+        MultiPoly::from_terms(
+            2,
+            vec![
+                (vec![2, 0], a),
+                (vec![2, 2], a + b + c),
+                (vec![0, 2], b),
+                (vec![1, 1], c),
+            ],
+        )
+        .unwrap()
     };
     let roots = solve_system(&[g(0.3, -0.6), g(-1.9, 0.52)], &SolveOptions::default()).unwrap();
-    assert_eq!(roots.iter().map(|r| r.multiplicity).sum::<usize>(), 8, "{roots:?}");
-    let origin = roots.iter().find(|r| r.coords.iter().all(|z| z.norm() < 1e-9)).expect("origin");
+    assert_eq!(
+        roots.iter().map(|r| r.multiplicity).sum::<usize>(),
+        8,
+        "{roots:?}"
+    );
+    let origin = roots
+        .iter()
+        .find(|r| r.coords.iter().all(|z| z.norm() < 1e-9))
+        .expect("origin");
     assert_eq!(origin.multiplicity, 4);
     for s in [1.0, -1.0] {
         let cyc = vec![Complex64::new(0.0, s), Complex64::new(0.0, s)];
-        assert!(roots.iter().any(|r| r.multiplicity == 1 && r.coords.iter().zip(&cyc).all(|(a, b)| (a - b).norm() < 1e-9)));
+        assert!(roots.iter().any(|r| {
+            r.multiplicity == 1
+                && r.coords
+                    .iter()
+                    .zip(&cyc)
+                    .all(|(a, b)| (a - b).norm() < 1e-9)
+        }));
     }
 }

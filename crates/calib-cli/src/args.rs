@@ -85,17 +85,30 @@ pub struct DemoArgs {
 #[derive(Debug, clap::Args)]
 pub struct StudyArgs {
     /// The true robot (default: the built-in measured robot).
-    #[arg(long, value_name = "ROBOT", default_value = "builtin:nategh-agheli-2009-measured")]
+    #[arg(
+        long,
+        value_name = "ROBOT",
+        default_value = "builtin:nategh-agheli-2009-measured"
+    )]
     pub truth: String,
     /// The nominal robot (default: the built-in nominal).
-    #[arg(long, value_name = "ROBOT", default_value = "builtin:nategh-agheli-2009")]
+    #[arg(
+        long,
+        value_name = "ROBOT",
+        default_value = "builtin:nategh-agheli-2009"
+    )]
     pub nominal: String,
     /// A protocol file for the poses (its noise is replaced by each studied level); default: the
     /// paper's pairs (1,2)..(1,5) at −60, −25, 30, 65 degrees.
     #[arg(long, value_name = "PROTOCOL")]
     pub protocol: Option<PathBuf>,
     /// Uniform noise half-widths to study (mm), comma-separated.
-    #[arg(long, value_name = "MM,...", value_delimiter = ',', default_value = "0.0001,0.0003,0.001,0.003,0.01")]
+    #[arg(
+        long,
+        value_name = "MM,...",
+        value_delimiter = ',',
+        default_value = "0.0001,0.0003,0.001,0.003,0.01"
+    )]
     pub noise: Vec<f64>,
     /// Trials per noise level.
     #[arg(long, value_name = "N", default_value_t = 100)]

@@ -204,7 +204,11 @@ pub fn fit_pose_angle(g: &HomeGeometry, pair: ClampedPair, lengths: &[f64; 6]) -
         let a = g.base[j] - c;
         let b = g.platform[j] - c;
         let (va, vb) = (v.dot(&a), v.dot(&b));
-        [a.norm_squared() + b.norm_squared() - 2.0 * va * vb, b.dot(&a) - va * vb, b.dot(&v.cross(&a))]
+        [
+            a.norm_squared() + b.norm_squared() - 2.0 * va * vb,
+            b.dot(&a) - va * vb,
+            b.dot(&v.cross(&a)),
+        ]
     });
     let target: [f64; 4] = std::array::from_fn(|n| lengths[free[n]]);
     // cost and its first two derivatives in θ
@@ -241,7 +245,11 @@ pub fn fit_pose_angle(g: &HomeGeometry, pair: ClampedPair, lengths: &[f64; 6]) -
     let mut t = -std::f64::consts::PI + std::f64::consts::TAU * best.1 as f64 / steps as f64;
     for _ in 0..20 {
         let (f, d1, d2) = eval(t.cos(), t.sin());
-        let step = if d2 > 0.0 { d1 / d2 } else { d1.signum() * 1e-3 };
+        let step = if d2 > 0.0 {
+            d1 / d2
+        } else {
+            d1.signum() * 1e-3
+        };
         let step = step.clamp(-0.02, 0.02);
         // only accept steps that do not increase the cost
         let tn = t - step;
@@ -262,7 +270,11 @@ fn validate(m: &Measurements) -> Result<bool, SolveError> {
     for pm in &m.pairs {
         let [p, k] = pm.pair.legs();
         if pm.poses.len() < 4 {
-            return Err(SolveError::TooFewPoses { p, k, got: pm.poses.len() });
+            return Err(SolveError::TooFewPoses {
+                p,
+                k,
+                got: pm.poses.len(),
+            });
         }
         let key = if p < k { [p, k] } else { [k, p] };
         if seen.contains(&key) {
@@ -287,7 +299,10 @@ fn validate(m: &Measurements) -> Result<bool, SolveError> {
         let n = m.pairs.iter().filter(|pm| !pm.pair.is_clamped(j)).count();
         if n < 2 {
             return Err(SolveError::NotEnoughPairs {
-                problem: format!("leg {} is free in only {n} pair(s); it must be free in at least 2", j + 1),
+                problem: format!(
+                    "leg {} is free in only {n} pair(s); it must be free in at least 2",
+                    j + 1
+                ),
             });
         }
     }
@@ -325,9 +340,9 @@ pub fn calibrate(
     opts: &CalibrationOptions,
 ) -> Result<Calibration, SolveError> {
     let algebraic = validate(m)?;
-    let nominal_h = nominal
-        .in_home_frame()
-        .map_err(|e| SolveError::Nominal { message: e.to_string() })?;
+    let nominal_h = nominal.in_home_frame().map_err(|e| SolveError::Nominal {
+        message: e.to_string(),
+    })?;
     let model = LengthModel::new(m);
     let identified = model.identified_legs();
     let mut warnings = Vec::new();
@@ -374,13 +389,18 @@ pub fn calibrate(
                     stage1_results.push(s);
                 }
                 Err(e) => {
-                    warnings.push(format!("stage 1 failed, falling back to stage 3 from the nominal: {e}"));
+                    warnings.push(format!(
+                        "stage 1 failed, falling back to stage 3 from the nominal: {e}"
+                    ));
                     ok = false;
                 }
             }
         }
         if ok {
-            let counts: Vec<usize> = stage1_results.iter().map(|s| s.candidates().len()).collect();
+            let counts: Vec<usize> = stage1_results
+                .iter()
+                .map(|s| s.candidates().len())
+                .collect();
             let total: usize = counts.iter().product();
             let mut choice = vec![0usize; counts.len()];
             for _ in 0..total.min(4096) {
@@ -398,9 +418,16 @@ pub fn calibrate(
                         .map(|(s, &c)| s.candidates()[c].angles.clone())
                         .collect();
                     branch_starts.push(branches.len());
-                    starts.push(Start { origin: Origin::Branch(choice.clone()), params: model.pack(&g, &angles) });
+                    starts.push(Start {
+                        origin: Origin::Branch(choice.clone()),
+                        params: model.pack(&g, &angles),
+                    });
                 }
-                branches.push(BranchReport { choice: choice.clone(), stage2: s2, refined_rms: f64::NAN });
+                branches.push(BranchReport {
+                    choice: choice.clone(),
+                    stage2: s2,
+                    refined_rms: f64::NAN,
+                });
                 // next combination (odometer)
                 for (c, n) in choice.iter_mut().zip(&counts) {
                     *c += 1;
@@ -417,15 +444,26 @@ pub fn calibrate(
             }
         }
     } else {
-        warnings.push("some pairs do not clamp leg 1: stages 1-2 skipped, stage 3 from the nominal only".into());
+        warnings.push(
+            "some pairs do not clamp leg 1: stages 1-2 skipped, stage 3 from the nominal only"
+                .into(),
+        );
     }
     // the nominal start always runs: angles fitted to the nominal geometry
     let nominal_angles: Vec<Vec<f64>> = m
         .pairs
         .iter()
-        .map(|pm| pm.poses.iter().map(|l| fit_pose_angle(&nominal_h, pm.pair, l)).collect())
+        .map(|pm| {
+            pm.poses
+                .iter()
+                .map(|l| fit_pose_angle(&nominal_h, pm.pair, l))
+                .collect()
+        })
         .collect();
-    starts.push(Start { origin: Origin::Nominal, params: model.pack(&nominal_h, &nominal_angles) });
+    starts.push(Start {
+        origin: Origin::Nominal,
+        params: model.pack(&nominal_h, &nominal_angles),
+    });
 
     // Stage 3 from every start. Starts that are the same up to an exact symmetry (a mirror pair
     // of branches converges to mirror images) are refined once: their images come back below.
@@ -434,13 +472,19 @@ pub fn calibrate(
         Some(s) => opts.max_rms_mm.max(10.0 * s),
         None => opts.max_rms_mm,
     };
-    let stage3_opts = Stage3Options { stall_above_rms: max_rms, ..opts.stage3 };
+    let stage3_opts = Stage3Options {
+        stall_above_rms: max_rms,
+        ..opts.stage3
+    };
     let mut canon_starts: Vec<HomeGeometry> = Vec::new();
     let mut refined: Vec<(Origin, Refinement)> = Vec::with_capacity(starts.len());
     for (si, s) in starts.into_iter().enumerate() {
         let (g, _) = model.unpack(&s.params, &nominal_h);
         let (cg, _, _) = canonical(&g, &nominal_h, identified, radial_ok);
-        if let Some(prev) = canon_starts.iter().position(|c| max_diff(c, &cg, identified) < opts.dedup_mm) {
+        if let Some(prev) = canon_starts
+            .iter()
+            .position(|c| max_diff(c, &cg, identified) < opts.dedup_mm)
+        {
             if let (Some(&b), Some(&pb)) = (branch_starts.get(si), branch_starts.get(prev)) {
                 branches[b].refined_rms = branches[pb].refined_rms;
             }
@@ -467,7 +511,10 @@ pub fn calibrate(
         let angles = if mirror { negate(&angles) } else { angles };
         let params = model.pack(&g, &angles);
         let c = make_candidate(&model, &nominal_h, g, angles, params, origin, r.termination);
-        match candidates.iter().position(|x| max_diff(&x.geometry, &c.geometry, identified) < opts.dedup_mm) {
+        match candidates
+            .iter()
+            .position(|x| max_diff(&x.geometry, &c.geometry, identified) < opts.dedup_mm)
+        {
             Some(i) => {
                 // the same solution from two starts: keep the earlier (branches come before the
                 // nominal start) unless the later fits clearly better
@@ -482,7 +529,9 @@ pub fn calibrate(
         }
     }
     if candidates.is_empty() {
-        return Err(SolveError::NoSolution { reason: "every refinement diverged (non-finite residuals)".into() });
+        return Err(SolveError::NoSolution {
+            reason: "every refinement diverged (non-finite residuals)".into(),
+        });
     }
     // exact symmetric images: they fit every length exactly as well as their source, so they
     // carry its residual (tested in `images_fit_exactly_as_well`)
@@ -496,12 +545,14 @@ pub fn calibrate(
                     if !mirror && mask == 0 {
                         continue;
                     }
-                    let radial: [bool; 6] = std::array::from_fn(|j| j > 0 && (mask >> (j - 1)) & 1 == 1);
+                    let radial: [bool; 6] =
+                        std::array::from_fn(|j| j > 0 && (mask >> (j - 1)) & 1 == 1);
                     let (g, angles) = image(&src.geometry, &src.angles, mirror, radial);
                     if max_diff(&g, &src.geometry, identified) < opts.dedup_mm {
                         continue; // a symmetric robot is its own image
                     }
-                    let (distance_to_nominal, max_point_distance) = distances(&g, &nominal_h, identified);
+                    let (distance_to_nominal, max_point_distance) =
+                        distances(&g, &nominal_h, identified);
                     candidates.push(Candidate {
                         params: model.pack(&g, &angles),
                         geometry: g,
@@ -516,7 +567,10 @@ pub fn calibrate(
         }
     }
     // ranking
-    let best_rms = candidates.iter().map(|c| c.rms).fold(f64::INFINITY, f64::min);
+    let best_rms = candidates
+        .iter()
+        .map(|c| c.rms)
+        .fold(f64::INFINITY, f64::min);
     let tie = opts.tie_factor * best_rms + opts.tie_floor_mm;
     for c in &mut candidates {
         c.ties_best = c.rms <= tie;
@@ -580,7 +634,10 @@ pub fn calibrate(
 }
 
 fn negate(angles: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    angles.iter().map(|a| a.iter().map(|t| -t).collect()).collect()
+    angles
+        .iter()
+        .map(|a| a.iter().map(|t| -t).collect())
+        .collect()
 }
 
 /// The image of a solution under the mirror `z → −z` (angles negated) and radial duals.
@@ -591,7 +648,11 @@ pub fn image(
     radial: [bool; 6],
 ) -> (HomeGeometry, Vec<Vec<f64>>) {
     let d = radial_dual(g, radial);
-    if mirror { (d.mirrored(), negate(angles)) } else { (d, angles.to_vec()) }
+    if mirror {
+        (d.mirrored(), negate(angles))
+    } else {
+        (d, angles.to_vec())
+    }
 }
 
 /// The member of a solution's symmetry class nearest the nominal: per leg the radial variant
@@ -609,8 +670,10 @@ fn canonical(
         if radial_ok {
             let dual = radial_dual(&base, [true; 6]);
             for j in 1..6 {
-                let d0 = (base.base[j] - nominal.base[j]).norm_squared() + (base.platform[j] - nominal.platform[j]).norm_squared();
-                let d1 = (dual.base[j] - nominal.base[j]).norm_squared() + (dual.platform[j] - nominal.platform[j]).norm_squared();
+                let d0 = (base.base[j] - nominal.base[j]).norm_squared()
+                    + (base.platform[j] - nominal.platform[j]).norm_squared();
+                let d1 = (dual.base[j] - nominal.base[j]).norm_squared()
+                    + (dual.platform[j] - nominal.platform[j]).norm_squared();
                 radial[j] = d1 < d0;
             }
         }
@@ -645,7 +708,8 @@ fn make_candidate(
     termination: Termination,
 ) -> Candidate {
     let r = model.residuals(&params);
-    let (distance_to_nominal, max_point_distance) = distances(&geometry, nominal, model.identified_legs());
+    let (distance_to_nominal, max_point_distance) =
+        distances(&geometry, nominal, model.identified_legs());
     Candidate {
         geometry,
         angles,
@@ -662,7 +726,11 @@ fn make_candidate(
 
 /// Errors of a candidate against a known truth (both in the home frame): RMS over the identified
 /// base points and over b₂..b₆ of the 3-D point error, and the largest point error.
-pub fn point_errors(c: &HomeGeometry, truth: &HomeGeometry, identified: [bool; 6]) -> (f64, f64, f64) {
+pub fn point_errors(
+    c: &HomeGeometry,
+    truth: &HomeGeometry,
+    identified: [bool; 6],
+) -> (f64, f64, f64) {
     let mut sb = 0.0;
     let mut nb = 0;
     let mut sp = 0.0;
@@ -682,4 +750,3 @@ pub fn point_errors(c: &HomeGeometry, truth: &HomeGeometry, identified: [bool; 6
     }
     ((sb / nb.max(1) as f64).sqrt(), (sp / 5.0).sqrt(), mx)
 }
-

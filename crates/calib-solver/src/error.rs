@@ -21,7 +21,9 @@ pub enum SolveError {
         got: usize,
     },
     /// The algebraic stages need pairs (1, k).
-    #[error("pair ({p},{k}) does not clamp leg 1: stages 1-2 need pairs (1,k); such a pair can only be used by stage 3")]
+    #[error(
+        "pair ({p},{k}) does not clamp leg 1: stages 1-2 need pairs (1,k); such a pair can only be used by stage 3"
+    )]
     PairWithoutLegOne {
         /// First clamped leg (1-based).
         p: usize,

@@ -53,11 +53,16 @@ pub fn kabsch(p: &[Vector3<f64>], q: &[Vector3<f64>]) -> Option<(Matrix3<f64>, V
 /// Base points a₂..a₆ are aligned to the nominal base points (a₁ is not identified and is kept from
 /// the nominal); platform points b₁..b₆ are aligned to the nominal platform points; the home pose
 /// follows.
-pub fn to_user_frames(h: &HomeGeometry, nominal: &Geometry, name: &str) -> Result<Geometry, ModelError> {
+pub fn to_user_frames(
+    h: &HomeGeometry,
+    nominal: &Geometry,
+    name: &str,
+) -> Result<Geometry, ModelError> {
     let src: Vec<Vector3<f64>> = h.base[1..].to_vec();
     let dst: Vec<Vector3<f64>> = nominal.base()[1..].to_vec();
     let (rb, tb) = kabsch(&src, &dst).ok_or(ModelError::DegenerateHomeFrame)?;
-    let (rp, tp) = kabsch(&h.platform, nominal.platform()).ok_or(ModelError::DegenerateHomeFrame)?;
+    let (rp, tp) =
+        kabsch(&h.platform, nominal.platform()).ok_or(ModelError::DegenerateHomeFrame)?;
     let mut base: [Vector3<f64>; 6] = std::array::from_fn(|i| rb * h.base[i] + tb);
     base[0] = nominal.base()[0];
     let platform = std::array::from_fn(|i| rp * h.platform[i] + tp);

@@ -91,4 +91,6 @@ pub use stage1::{
     stage1_linear,
 };
 pub use stage2::{PairInvariants, Stage2Result, radial_roots, stage2};
-pub use stage3::{PointStd, Refinement, Stage3Options, Termination, covariance_std, refine, refine_dense};
+pub use stage3::{
+    PointStd, Refinement, Stage3Options, Termination, covariance_std, refine, refine_dense,
+};

@@ -8,7 +8,9 @@
 //! from b_p to b_k.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Unit, Vector3};
-use platform_model::{ClampedPair, HomeGeometry, Measurements, cross_matrix, rodrigues, rodrigues_dtheta};
+use platform_model::{
+    ClampedPair, HomeGeometry, Measurements, cross_matrix, rodrigues, rodrigues_dtheta,
+};
 
 /// One pose's data: which pair, and the six recorded lengths.
 #[derive(Debug, Clone, PartialEq)]
@@ -64,7 +66,12 @@ impl LengthModel {
         let poses = m
             .pairs
             .iter()
-            .flat_map(|pm| pm.poses.iter().map(move |l| PoseRow { pair: pm.pair, lengths: *l }))
+            .flat_map(|pm| {
+                pm.poses.iter().map(move |l| PoseRow {
+                    pair: pm.pair,
+                    lengths: *l,
+                })
+            })
             .collect();
         LengthModel {
             home: m.home,
@@ -147,10 +154,11 @@ impl LengthModel {
     }
 
     fn points(&self, x: &DVector<f64>) -> ([Vector3<f64>; 6], [Vector3<f64>; 6]) {
-        let get = |p: usize| {
-            Vector3::from_fn(|c, _| self.index[p][c].map_or(0.0, |i| x[i]))
-        };
-        (std::array::from_fn(get), std::array::from_fn(|j| get(6 + j)))
+        let get = |p: usize| Vector3::from_fn(|c, _| self.index[p][c].map_or(0.0, |i| x[i]));
+        (
+            std::array::from_fn(get),
+            std::array::from_fn(|j| get(6 + j)),
+        )
     }
 
     /// Residuals (model − measured, mm) at parameters `x`.
@@ -217,7 +225,8 @@ impl LengthModel {
                 let diff = a[j] - bp;
                 let g = diff / diff.norm();
                 // ∂(R w)/∂v = −sin θ [w]× + (1 − cos θ)(v wᵀ + (v·w) I)
-                let drw_dv = -cross_matrix(&w) * s + (v * w.transpose() + Matrix3::identity() * v.dot(&w)) * (1.0 - co);
+                let drw_dv = -cross_matrix(&w) * s
+                    + (v * w.transpose() + Matrix3::identity() * v.dot(&w)) * (1.0 - co);
                 let dbp_dv = drw_dv * proj; // ∂B'/∂b_k ; ∂B'/∂b_p via v is −this
                 add_point(&mut jac, row, j, &g);
                 // B' depends on b_j (R), b_p (I − R, and through v), b_k (through v)
@@ -236,7 +245,9 @@ impl LengthModel {
     /// Residual rows of each pose (after the home rows), in parameter order of the angles.
     pub fn pose_rows(&self) -> Vec<std::ops::Range<usize>> {
         let h = self.identified_legs.iter().filter(|x| **x).count();
-        (0..self.poses.len()).map(|i| h + 4 * i..h + 4 * i + 4).collect()
+        (0..self.poses.len())
+            .map(|i| h + 4 * i..h + 4 * i + 4)
+            .collect()
     }
 
     /// The pairs, in order.
@@ -281,7 +292,10 @@ mod tests {
 
     #[test]
     fn residuals_vanish_at_truth_in_home_frame() {
-        for pairs in [vec![(1, 2), (1, 3), (1, 4), (1, 5)], vec![(1, 2), (2, 3), (4, 1), (5, 6)]] {
+        for pairs in [
+            vec![(1, 2), (1, 3), (1, 4), (1, 5)],
+            vec![(1, 2), (2, 3), (4, 1), (5, 6)],
+        ] {
             let (h, angles, m) = session(&pairs);
             let model = LengthModel::new(&m);
             let x = model.pack(&h, &angles);
@@ -304,7 +318,10 @@ mod tests {
 
     #[test]
     fn analytic_jacobian_matches_central_differences() {
-        for pairs in [vec![(1, 2), (1, 3), (1, 4), (1, 5)], vec![(2, 3), (1, 6), (4, 5), (3, 1)]] {
+        for pairs in [
+            vec![(1, 2), (1, 3), (1, 4), (1, 5)],
+            vec![(2, 3), (1, 6), (4, 5), (3, 1)],
+        ] {
             let (h, angles, m) = session(&pairs);
             let model = LengthModel::new(&m);
             let mut x = model.pack(&h, &angles);

@@ -31,7 +31,12 @@ pub struct TrialOutcome {
 
 /// Simulates `protocol` (with its noise and seed) on `truth`, calibrates from `nominal`, and
 /// compares the best candidate with the truth in the home frame.
-pub fn trial(truth: &Geometry, nominal: &Geometry, protocol: &Protocol, opts: &CalibrationOptions) -> TrialOutcome {
+pub fn trial(
+    truth: &Geometry,
+    nominal: &Geometry,
+    protocol: &Protocol,
+    opts: &CalibrationOptions,
+) -> TrialOutcome {
     let fail = |reason: String| TrialOutcome {
         seed: protocol.seed,
         noise: protocol.noise,
@@ -79,10 +84,21 @@ pub fn trial(truth: &Geometry, nominal: &Geometry, protocol: &Protocol, opts: &C
 /// let crb = cramer_rao(&truth, &platform_model::parse_protocol(&text).unwrap(), 0.001 / 3f64.sqrt()).unwrap();
 /// assert!(crb.rms_base() > 0.01 && crb.rms_base() < 0.05);
 /// ```
-pub fn cramer_rao(truth: &Geometry, protocol: &Protocol, sigma: f64) -> Result<PointStd, SolveError> {
-    let exact = Protocol { noise: Noise::None, ..protocol.clone() };
-    let sim = simulate(truth, &exact).map_err(|e| SolveError::Nominal { message: e.to_string() })?;
-    let t = truth.in_home_frame().map_err(|e| SolveError::Nominal { message: e.to_string() })?;
+pub fn cramer_rao(
+    truth: &Geometry,
+    protocol: &Protocol,
+    sigma: f64,
+) -> Result<PointStd, SolveError> {
+    let exact = Protocol {
+        noise: Noise::None,
+        ..protocol.clone()
+    };
+    let sim = simulate(truth, &exact).map_err(|e| SolveError::Nominal {
+        message: e.to_string(),
+    })?;
+    let t = truth.in_home_frame().map_err(|e| SolveError::Nominal {
+        message: e.to_string(),
+    })?;
     let model = LengthModel::new(&sim.measurements);
     Ok(covariance_std(&model, &model.pack(&t, &sim.angles), sigma))
 }
@@ -95,7 +111,9 @@ pub fn paper_protocol(angles_deg: &[f64], noise: Noise, seed: u64) -> Protocol {
         pairs: (2..=5)
             .map(|k| platform_model::ProtocolPair {
                 pair: platform_model::ClampedPair::new(1, k).expect("legs 1..5 are valid"),
-                motion: platform_model::Motion::Angles(angles_deg.iter().map(|a| a.to_radians()).collect()),
+                motion: platform_model::Motion::Angles(
+                    angles_deg.iter().map(|a| a.to_radians()).collect(),
+                ),
             })
             .collect(),
     }

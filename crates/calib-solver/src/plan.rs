@@ -10,7 +10,8 @@
 
 use nalgebra::{DMatrix, DVector};
 use platform_model::{
-    AngleInterval, ClampedPair, Geometry, Measurements, Motion, Noise, PairMeasurements, Protocol, ProtocolPair,
+    AngleInterval, ClampedPair, Geometry, Measurements, Motion, Noise, PairMeasurements, Protocol,
+    ProtocolPair,
 };
 
 use crate::error::SolveError;
@@ -46,7 +47,9 @@ impl Default for PlanOptions {
             max_angle_deg: 60.0,
             margin_deg: 2.0,
             min_separation_deg: 5.0,
-            pairs: (2..=5).map(|k| ClampedPair::new(1, k).expect("valid legs")).collect(),
+            pairs: (2..=5)
+                .map(|k| ClampedPair::new(1, k).expect("valid legs"))
+                .collect(),
             poses_per_pair: 4,
             useful_mm: 1.0,
         }
@@ -94,7 +97,11 @@ impl Plan {
                 .iter()
                 .map(|p| ProtocolPair {
                     pair: p.pair,
-                    motion: Motion::Driven { leg: p.driven, lengths: p.lengths.clone(), hints: Some(p.angles.clone()) },
+                    motion: Motion::Driven {
+                        leg: p.driven,
+                        lengths: p.lengths.clone(),
+                        hints: Some(p.angles.clone()),
+                    },
                 })
                 .collect(),
         }
@@ -102,7 +109,11 @@ impl Plan {
 }
 
 /// The exact measurements a geometry produces at the given angles (per pair).
-pub fn exact_measurements(g: &Geometry, pairs: &[ClampedPair], angles: &[Vec<f64>]) -> Measurements {
+pub fn exact_measurements(
+    g: &Geometry,
+    pairs: &[ClampedPair],
+    angles: &[Vec<f64>],
+) -> Measurements {
     Measurements {
         home: g.home_lengths(),
         pairs: pairs
@@ -147,10 +158,16 @@ fn geometry_variance(model: &LengthModel, x: &DVector<f64>) -> f64 {
     }
 }
 
-fn predicted_variance(g: &Geometry, pairs: &[ClampedPair], angles: &[Vec<f64>]) -> Result<f64, SolveError> {
+fn predicted_variance(
+    g: &Geometry,
+    pairs: &[ClampedPair],
+    angles: &[Vec<f64>],
+) -> Result<f64, SolveError> {
     let m = exact_measurements(g, pairs, angles);
     let model = LengthModel::new(&m);
-    let h = g.in_home_frame().map_err(|e| SolveError::Nominal { message: e.to_string() })?;
+    let h = g.in_home_frame().map_err(|e| SolveError::Nominal {
+        message: e.to_string(),
+    })?;
     Ok(geometry_variance(&model, &model.pack(&h, angles)))
 }
 
@@ -199,11 +216,16 @@ fn choose_driven(g: &Geometry, pair: ClampedPair, angles: &[f64]) -> (usize, boo
 pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, SolveError> {
     if opts.poses_per_pair < 4 {
         return Err(SolveError::NotEnoughPairs {
-            problem: format!("{} poses per pair requested: at least 4 are needed", opts.poses_per_pair),
+            problem: format!(
+                "{} poses per pair requested: at least 4 are needed",
+                opts.poses_per_pair
+            ),
         });
     }
     if !(opts.noise_amplitude.is_finite() && opts.noise_amplitude > 0.0) {
-        return Err(SolveError::Nominal { message: format!("noise amplitude must be > 0, got {}", opts.noise_amplitude) });
+        return Err(SolveError::Nominal {
+            message: format!("noise amplitude must be > 0, got {}", opts.noise_amplitude),
+        });
     }
     let sigma = opts.noise_amplitude / 3f64.sqrt();
     let stroke = opts.stroke.or(nominal.stroke());
@@ -216,8 +238,15 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, SolveError> 
         let iv = match stroke {
             Some(s) => nominal
                 .reachable_interval(pair, s)
-                .map_err(|e| SolveError::Nominal { message: e.to_string() })?,
-            None => AngleInterval { lo: -cap, hi: cap, lo_leg: None, hi_leg: None },
+                .map_err(|e| SolveError::Nominal {
+                    message: e.to_string(),
+                })?,
+            None => AngleInterval {
+                lo: -cap,
+                hi: cap,
+                lo_leg: None,
+                hi_leg: None,
+            },
         };
         let lo = (iv.lo + margin).max(-cap);
         let hi = (iv.hi - margin).min(cap);
@@ -255,7 +284,10 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, SolveError> 
         })
         .collect();
     let feasible = |a: &[f64], i: usize, t: f64| {
-        t.abs() >= sep && a.iter().enumerate().all(|(k, o)| k == i || (o - t).abs() >= sep)
+        t.abs() >= sep
+            && a.iter()
+                .enumerate()
+                .all(|(k, o)| k == i || (o - t).abs() >= sep)
     };
     let mut best = predicted_variance(nominal, &opts.pairs, &angles)?;
     let grid = 24;
@@ -291,12 +323,17 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, SolveError> 
     }
     let m = exact_measurements(nominal, &opts.pairs, &angles);
     let model = LengthModel::new(&m);
-    let h = nominal.in_home_frame().map_err(|e| SolveError::Nominal { message: e.to_string() })?;
+    let h = nominal.in_home_frame().map_err(|e| SolveError::Nominal {
+        message: e.to_string(),
+    })?;
     let predicted = covariance_std(&model, &model.pack(&h, &angles), sigma);
     let mut pairs = Vec::new();
     for ((pair, (iv, _, _)), a) in opts.pairs.iter().zip(&intervals).zip(&angles) {
         let (driven, monotonic) = choose_driven(nominal, *pair, a);
-        let lengths = a.iter().map(|t| nominal.pair_leg_lengths(*pair, *t)[driven]).collect();
+        let lengths = a
+            .iter()
+            .map(|t| nominal.pair_leg_lengths(*pair, *t)[driven])
+            .collect();
         if !monotonic {
             let [x, y] = pair.legs();
             warnings.push(format!(
@@ -304,7 +341,14 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, SolveError> 
                 driven + 1
             ));
         }
-        pairs.push(PairPlan { pair: *pair, reachable: *iv, angles: a.clone(), driven, lengths, monotonic });
+        pairs.push(PairPlan {
+            pair: *pair,
+            reachable: *iv,
+            angles: a.clone(),
+            driven,
+            lengths,
+            monotonic,
+        });
     }
     if predicted.rms_base() > opts.useful_mm {
         warnings.push(format!(
@@ -313,5 +357,10 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, SolveError> 
             opts.noise_amplitude
         ));
     }
-    Ok(Plan { pairs, sigma, predicted, warnings })
+    Ok(Plan {
+        pairs,
+        sigma,
+        predicted,
+        warnings,
+    })
 }

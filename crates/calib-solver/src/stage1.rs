@@ -106,7 +106,10 @@ pub struct PairStage1 {
 impl PairStage1 {
     /// The candidate solutions (real roots that give angles), in root order.
     pub fn candidates(&self) -> Vec<&PairSolution> {
-        self.roots.iter().filter_map(|r| r.solution.as_ref()).collect()
+        self.roots
+            .iter()
+            .filter_map(|r| r.solution.as_ref())
+            .collect()
     }
 }
 
@@ -146,7 +149,11 @@ pub fn d_matrix(home: &[f64; 6], pm: &PairMeasurements) -> DMatrix<f64> {
 fn check_pair(pm: &PairMeasurements) -> Result<(), SolveError> {
     let [p, k] = pm.pair.legs();
     if pm.poses.len() < 4 {
-        return Err(SolveError::TooFewPoses { p, k, got: pm.poses.len() });
+        return Err(SolveError::TooFewPoses {
+            p,
+            k,
+            got: pm.poses.len(),
+        });
     }
     Ok(())
 }
@@ -265,7 +272,9 @@ fn fit_h(angles: &[f64], d: &DMatrix<f64>) -> Option<(Matrix2<f64>, DMatrix<f64>
     let ftf = Matrix2::new(ftf[(0, 0)], ftf[(0, 1)], ftf[(1, 0)], ftf[(1, 1)]);
     let inv = ftf.try_inverse()?;
     let ftd = f.transpose() * d;
-    let h = DMatrix::from_fn(2, d.ncols(), |r, c| inv[(r, 0)] * ftd[(0, c)] + inv[(r, 1)] * ftd[(1, c)]);
+    let h = DMatrix::from_fn(2, d.ncols(), |r, c| {
+        inv[(r, 0)] * ftd[(0, c)] + inv[(r, 1)] * ftd[(1, c)]
+    });
     let res = d - &f * &h;
     let rms = (res.norm_squared() / res.len() as f64).sqrt();
     Some((inv, h, rms))
@@ -275,7 +284,9 @@ fn fit_h(angles: &[f64], d: &DMatrix<f64>) -> Option<(Matrix2<f64>, DMatrix<f64>
 fn refine_angles(angles: &mut [f64], d: &DMatrix<f64>, steps: usize) {
     let n = angles.len();
     for _ in 0..steps {
-        let Some((_, h, _)) = fit_h(angles, d) else { return };
+        let Some((_, h, _)) = fit_h(angles, d) else {
+            return;
+        };
         let f = f_matrix(angles);
         let res = d - &f * &h;
         // projector onto the complement of F's columns
@@ -297,7 +308,10 @@ fn refine_angles(angles: &mut [f64], d: &DMatrix<f64>, steps: usize) {
             }
         }
         let rv = DVector::from_iterator(n * cols, res.iter().cloned());
-        let Some(step) = (jac.transpose() * &jac).cholesky().map(|ch| ch.solve(&(jac.transpose() * rv))) else {
+        let Some(step) = (jac.transpose() * &jac)
+            .cholesky()
+            .map(|ch| ch.solve(&(jac.transpose() * rv)))
+        else {
             return;
         };
         for i in 0..n {
@@ -309,7 +323,11 @@ fn refine_angles(angles: &mut [f64], d: &DMatrix<f64>, steps: usize) {
     }
 }
 
-fn solution_from_angles(mut angles: Vec<f64>, d: &DMatrix<f64>, refine: usize) -> Option<PairSolution> {
+fn solution_from_angles(
+    mut angles: Vec<f64>,
+    d: &DMatrix<f64>,
+    refine: usize,
+) -> Option<PairSolution> {
     if refine > 0 {
         refine_angles(&mut angles, d, refine);
     }
@@ -346,7 +364,11 @@ pub fn stage1_bezoutian(
 ) -> Result<PairStage1, SolveError> {
     check_pair(pm)?;
     let [lp, lk] = pm.pair.legs();
-    let degenerate = |problem: String| SolveError::DegeneratePair { p: lp, k: lk, problem };
+    let degenerate = |problem: String| SolveError::DegeneratePair {
+        p: lp,
+        k: lk,
+        problem,
+    };
     let d = d_matrix(home, pm);
     let (u2, sv) = leading_left(&d).map_err(|e| degenerate(e.to_string()))?;
     if sv[1] <= 1e-12 * sv[0].max(f64::MIN_POSITIVE) {
@@ -360,7 +382,9 @@ pub fn stage1_bezoutian(
     let na = support_null(&u2, b, curves[0]);
     let nb = support_null(&u2, b, curves[1]);
     if division_quality(&na) < 1e-12 || division_quality(&nb) < 1e-12 {
-        return Err(degenerate("no well-conditioned choice of pivot poses (two poses are at the same angle)".into()));
+        return Err(degenerate(
+            "no well-conditioned choice of pivot poses (two poses are at the same angle)".into(),
+        ));
     }
     let (w1a, wba) = weights(&na);
     let (w1b, wbb) = weights(&nb);
@@ -370,11 +394,17 @@ pub fn stage1_bezoutian(
     let det = bez.det();
     let scale = det.coeffs().iter().fold(0.0f64, |m, c| m.max(c.abs()));
     if scale == 0.0 || !scale.is_finite() {
-        return Err(degenerate("the elimination polynomial vanishes identically: the two curves share a component".into()));
+        return Err(degenerate(
+            "the elimination polynomial vanishes identically: the two curves share a component"
+                .into(),
+        ));
     }
     let poly = UniPoly::new(det.coeffs().iter().map(|c| c / scale).collect());
-    let roots = univariate_roots(&poly, &opts.roots)
-        .map_err(|e| SolveError::Elimination { p: lp, k: lk, message: e.to_string() })?;
+    let roots = univariate_roots(&poly, &opts.roots).map_err(|e| SolveError::Elimination {
+        p: lp,
+        k: lk,
+        message: e.to_string(),
+    })?;
     let mut out = Vec::with_capacity(roots.len());
     let i = Complex64::new(0.0, 1.0);
     for r in roots {
@@ -388,12 +418,32 @@ pub fn stage1_bezoutian(
             RootKind::Complex
         };
         let solution = if kind == RootKind::Candidate {
-            candidate_solution(z.re, &ga, &gb, &na, &nb, &u2, b, curves, &d, opts.refine_steps)
+            candidate_solution(
+                z.re,
+                &ga,
+                &gb,
+                &na,
+                &nb,
+                &u2,
+                b,
+                curves,
+                &d,
+                opts.refine_steps,
+            )
         } else {
             None
         };
-        let kind = if kind == RootKind::Candidate && solution.is_none() { RootKind::Complex } else { kind };
-        out.push(Stage1Root { t1: z, multiplicity: r.multiplicity, kind, solution });
+        let kind = if kind == RootKind::Candidate && solution.is_none() {
+            RootKind::Complex
+        } else {
+            kind
+        };
+        out.push(Stage1Root {
+            t1: z,
+            multiplicity: r.multiplicity,
+            kind,
+            solution,
+        });
     }
     Ok(PairStage1 {
         pair: pm.pair,
@@ -425,18 +475,22 @@ fn candidate_solution(
     let [e0, e1, e2] = gb.each_ref().map(|p| p.eval(&t1));
     let den = c2 * e1 - e2 * c1;
     let num = c2 * e0 - e2 * c0;
-    let tb = if den.abs() > 1e-14 * (c2.abs() * e1.abs() + e2.abs() * c1.abs()).max(f64::MIN_POSITIVE) {
-        -num / den
-    } else {
-        // fall back: the root of g_a closest to a root of g_b
-        let disc = c1 * c1 - 4.0 * c2 * c0;
-        if disc < 0.0 || c2 == 0.0 {
-            return None;
-        }
-        let r = [(-c1 + disc.sqrt()) / (2.0 * c2), (-c1 - disc.sqrt()) / (2.0 * c2)];
-        let gbv = |t: f64| (e2 * t * t + e1 * t + e0).abs();
-        if gbv(r[0]) <= gbv(r[1]) { r[0] } else { r[1] }
-    };
+    let tb =
+        if den.abs() > 1e-14 * (c2.abs() * e1.abs() + e2.abs() * c1.abs()).max(f64::MIN_POSITIVE) {
+            -num / den
+        } else {
+            // fall back: the root of g_a closest to a root of g_b
+            let disc = c1 * c1 - 4.0 * c2 * c0;
+            if disc < 0.0 || c2 == 0.0 {
+                return None;
+            }
+            let r = [
+                (-c1 + disc.sqrt()) / (2.0 * c2),
+                (-c1 - disc.sqrt()) / (2.0 * c2),
+            ];
+            let gbv = |t: f64| (e2 * t * t + e1 * t + e0).abs();
+            if gbv(r[0]) <= gbv(r[1]) { r[0] } else { r[1] }
+        };
     if !tb.is_finite() {
         return None;
     }
@@ -475,14 +529,23 @@ fn candidate_solution(
 /// let truth_first = -50f64.to_radians();
 /// assert!((s.angles[0] - truth_first).abs() < 1e-9 || (mirror.angles[0] - truth_first).abs() < 1e-9);
 /// ```
-pub fn stage1_linear(home: &[f64; 6], pm: &PairMeasurements) -> Result<[PairSolution; 2], SolveError> {
+pub fn stage1_linear(
+    home: &[f64; 6],
+    pm: &PairMeasurements,
+) -> Result<[PairSolution; 2], SolveError> {
     check_pair(pm)?;
     let [lp, lk] = pm.pair.legs();
-    let degenerate = |problem: &str| SolveError::DegeneratePair { p: lp, k: lk, problem: problem.to_string() };
+    let degenerate = |problem: &str| SolveError::DegeneratePair {
+        p: lp,
+        k: lk,
+        problem: problem.to_string(),
+    };
     let d = d_matrix(home, pm);
     let (u2, sv) = leading_left(&d).map_err(|e| degenerate(&e))?;
     if sv[1] <= 1e-12 * sv[0].max(f64::MIN_POSITIVE) {
-        return Err(degenerate("the length changes have rank < 2: the poses do not turn the platform"));
+        return Err(degenerate(
+            "the length changes have rank < 2: the poses do not turn the platform",
+        ));
     }
     let n = d.nrows();
     // unknowns (S11, S12, S22, g1, g2): u S uᵀ − 2 u·g = 0
@@ -511,7 +574,9 @@ pub fn stage1_linear(home: &[f64; 6], pm: &PairMeasurements) -> Result<[PairSolu
     let z = vt.row(imin).transpose();
     let s = Matrix2::new(z[0], z[1], z[1], z[2]);
     let g = Vector2::new(z[3], z[4]);
-    let sinv = s.try_inverse().ok_or_else(|| degenerate("the circle fit is singular (S not invertible)"))?;
+    let sinv = s
+        .try_inverse()
+        .ok_or_else(|| degenerate("the circle fit is singular (S not invertible)"))?;
     let scale = (g.transpose() * sinv * g)[(0, 0)];
     if !scale.is_finite() || scale.abs() < f64::MIN_POSITIVE {
         return Err(degenerate("the circle fit cannot be scaled (gᵀS⁻¹g = 0)"));
@@ -530,14 +595,17 @@ pub fn stage1_linear(home: &[f64; 6], pm: &PairMeasurements) -> Result<[PairSolu
     let det = s.determinant();
     let cross = (g.x * dir.y - g.y * dir.x).abs();
     if det <= 0.0 || cross == 0.0 {
-        return Err(degenerate("no real solution of the circle fit (S − g gᵀ is not positive)"));
+        return Err(degenerate(
+            "no real solution of the circle fit (S − g gᵀ is not positive)",
+        ));
     }
     let g2 = dir * (det.sqrt() / cross);
     let solve = |sign: f64| -> Result<PairSolution, SolveError> {
         let gm = Matrix2::new(g.x, sign * g2[0], g.y, sign * g2[1]);
         let f = &u2 * gm;
         let angles: Vec<f64> = (0..n).map(|i| angle_of_pq(f[(i, 0)], f[(i, 1)])).collect();
-        solution_from_angles(angles, &d, 0).ok_or_else(|| degenerate("the fitted angles do not determine X and Y"))
+        solution_from_angles(angles, &d, 0)
+            .ok_or_else(|| degenerate("the fitted angles do not determine X and Y"))
     };
     Ok([solve(1.0)?, solve(-1.0)?])
 }
@@ -559,7 +627,10 @@ mod tests {
             "t",
             base,
             platform,
-            platform_model::Pose::new(nalgebra::Matrix3::identity(), nalgebra::Vector3::new(0.0, 0.0, 500.0)),
+            platform_model::Pose::new(
+                nalgebra::Matrix3::identity(),
+                nalgebra::Vector3::new(0.0, 0.0, 500.0),
+            ),
         )
         .unwrap();
         let p = Protocol {
@@ -586,8 +657,16 @@ mod tests {
         let tau = (25f64.to_radians() / 2.0).tan();
         let _ = tau;
         let t_true = (-50f64.to_radians() / 2.0).tan();
-        assert!(s.roots.iter().any(|r| (r.t1.re - t_true).abs() < 1e-9 && r.kind == RootKind::Candidate));
-        assert!(s.roots.iter().any(|r| (r.t1.re + t_true).abs() < 1e-9 && r.kind == RootKind::Candidate));
+        assert!(
+            s.roots
+                .iter()
+                .any(|r| (r.t1.re - t_true).abs() < 1e-9 && r.kind == RootKind::Candidate)
+        );
+        assert!(
+            s.roots
+                .iter()
+                .any(|r| (r.t1.re + t_true).abs() < 1e-9 && r.kind == RootKind::Candidate)
+        );
         for c in cands {
             assert!(c.residual < 1e-8, "{}", c.residual);
         }
@@ -599,7 +678,10 @@ mod tests {
         let e = stage1_bezoutian(&m.home, &m.pairs[0], &Stage1Options::default()).unwrap_err();
         assert!(matches!(e, SolveError::TooFewPoses { got: 3, .. }));
         assert!(e.to_string().contains("at least 4 poses"));
-        assert!(matches!(stage1_linear(&m.home, &m.pairs[0]), Err(SolveError::TooFewPoses { .. })));
+        assert!(matches!(
+            stage1_linear(&m.home, &m.pairs[0]),
+            Err(SolveError::TooFewPoses { .. })
+        ));
     }
 
     #[test]
@@ -617,7 +699,10 @@ mod tests {
         for (a, t) in c.angles.iter().zip(truth) {
             assert!((a.to_degrees() - t).abs() < 1e-7);
         }
-        let l = lin.iter().find(|l| (l.angles[0] - c.angles[0]).abs() < 1e-6).unwrap();
+        let l = lin
+            .iter()
+            .find(|l| (l.angles[0] - c.angles[0]).abs() < 1e-6)
+            .unwrap();
         for (a, b) in l.angles.iter().zip(&c.angles) {
             assert!((a - b).abs() < 1e-9);
         }

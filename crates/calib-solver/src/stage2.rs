@@ -37,7 +37,12 @@ pub struct PairInvariants {
 impl PairInvariants {
     /// From a stage-1 solution of pair (1, k).
     pub fn new(k: usize, free: [usize; 4], s: &PairSolution) -> Self {
-        PairInvariants { k, free, x: s.x, y: s.y }
+        PairInvariants {
+            k,
+            free,
+            x: s.x,
+            y: s.y,
+        }
     }
 }
 
@@ -165,7 +170,10 @@ impl System<'_> {
                 let (a, e) = (p[i], p[i + 1]);
                 vec![
                     (i, Vector3::new(-e.cos() * a.sin(), e.cos() * a.cos(), 0.0)),
-                    (i + 1, Vector3::new(-e.sin() * a.cos(), -e.sin() * a.sin(), e.cos())),
+                    (
+                        i + 1,
+                        Vector3::new(-e.sin() * a.cos(), -e.sin() * a.sin(), e.cos()),
+                    ),
                 ]
             }
             _ => Vec::new(),
@@ -298,6 +306,95 @@ pub fn radial_roots(u: &Vector3<f64>, v: &Vector3<f64>, home_length: f64) -> Opt
     Some([s1.sqrt(), s2.sqrt()])
 }
 
+/// Evaluation budget of stage 2 (the crate's `patience`: at most 10·(7+1) = 80 residual
+/// evaluations). A consistent branch converges in under 10 from the nominal; an inconsistent one
+/// (wrong mirror choice for some pair) has no exact solution and is handed to stage 3 wherever its
+/// budget ends, since stage 3 decides on the raw lengths.
+const STAGE2_PATIENCE: usize = 10;
+
+/// Stage 2 from the nominal directions.
+///
+/// `home` are the measured home lengths; `pairs` one invariant set per pair (1,k).
+pub fn stage2(pairs: &[PairInvariants], nominal: &HomeGeometry, home: &[f64; 6]) -> Stage2Result {
+    let nominal_dirs: [Vector3<f64>; 6] = std::array::from_fn(|j| {
+        let b = nominal.platform[j];
+        if j == 0 || b.norm() == 0.0 {
+            Vector3::zeros()
+        } else {
+            b / b.norm()
+        }
+    });
+    let start = params_from_dirs(&nominal_dirs);
+    let problem = Problem {
+        sys: System { pairs },
+        p: nalgebra::SVector::<f64, 7>::from(start),
+    };
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_patience(STAGE2_PATIENCE)
+        .minimize(problem);
+    let p = problem.p;
+    let (r, u) = problem.sys.residuals(p.as_slice());
+    let jac = problem.sys.jacobian(p.as_slice());
+    let sv = jac.singular_values();
+    let mut svs: Vec<f64> = sv.iter().cloned().collect();
+    svs.sort_by(|a, b| b.total_cmp(a));
+    svs.resize(7, 0.0);
+    let singular_values: [f64; 7] = std::array::from_fn(|i| svs[i]);
+    let rank_deficient = singular_values[6] <= 1e-7 * singular_values[0];
+    let directions = dir_from_params(p.as_slice());
+    let radii = std::array::from_fn(|j| {
+        if j == 0 {
+            None
+        } else {
+            radial_roots(&u[j], &directions[j], home[j])
+        }
+    });
+    Stage2Result {
+        directions,
+        u,
+        rms: (r.norm_squared() / r.len().max(1) as f64).sqrt(),
+        singular_values,
+        rank_deficient,
+        radii,
+        evaluations: report.number_of_evaluations,
+    }
+}
+
+impl Stage2Result {
+    /// The geometry for a choice of radial root per leg (`choice[j]` = 0 or 1; index 0 ignored);
+    /// a₁ is taken from `fill` (it is not identified). `None` if a chosen root does not exist.
+    pub fn geometry(&self, choice: [usize; 6], fill: &HomeGeometry) -> Option<HomeGeometry> {
+        let mut g = HomeGeometry {
+            base: fill.base,
+            platform: [Vector3::zeros(); 6],
+        };
+        for j in 1..6 {
+            let r = self.radii[j]?[choice[j]];
+            g.platform[j] = self.directions[j] * r;
+            g.base[j] = self.u[j] / r;
+        }
+        g.platform[1].y = 0.0;
+        g.platform[1].z = 0.0;
+        g.platform[2].z = 0.0;
+        Some(g)
+    }
+
+    /// The root per leg closest to the nominal |b_j|.
+    pub fn nearest_choice(&self, nominal: &HomeGeometry) -> [usize; 6] {
+        std::array::from_fn(|j| match (j, self.radii[j]) {
+            (0, _) | (_, None) => 0,
+            (_, Some([r0, r1])) => {
+                let n = nominal.platform[j].norm();
+                if (r0 - n).abs() <= (r1 - n).abs() {
+                    0
+                } else {
+                    1
+                }
+            }
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,13 +419,22 @@ mod tests {
                 PairInvariants {
                     k: k as usize - 1,
                     free,
-                    x: free.map(|j| h.platform[j].dot(&((Matrix3::identity() - vk * vk.transpose()) * h.base[j]))),
+                    x: free.map(|j| {
+                        h.platform[j]
+                            .dot(&((Matrix3::identity() - vk * vk.transpose()) * h.base[j]))
+                    }),
                     y: free.map(|j| h.platform[j].dot(&vk.cross(&h.base[j]))),
                 }
             })
             .collect();
         let sys = System { pairs: &pairs };
-        let dirs: [Vector3<f64>; 6] = std::array::from_fn(|j| if j == 0 { Vector3::zeros() } else { h.platform[j].normalize() });
+        let dirs: [Vector3<f64>; 6] = std::array::from_fn(|j| {
+            if j == 0 {
+                Vector3::zeros()
+            } else {
+                h.platform[j].normalize()
+            }
+        });
         let p = params_from_dirs(&dirs);
         let (r, u) = sys.residuals(&p);
         assert!(r.amax() < 1e-8, "{}", r.amax());
@@ -340,12 +446,20 @@ mod tests {
         let scale = jf.amax();
         assert!((ja - &jf).amax() < 1e-6 * scale, "{}", scale);
         // away from the solution, with a large residual, the exact (Golub–Pereyra) form still holds
-        let q: Vec<f64> = p.iter().enumerate().map(|(i, x)| x + 0.05 * (i as f64 - 3.0)).collect();
+        let q: Vec<f64> = p
+            .iter()
+            .enumerate()
+            .map(|(i, x)| x + 0.05 * (i as f64 - 3.0))
+            .collect();
         assert!(sys.residuals(&q).0.amax() > 100.0);
         let (ja, jf) = (sys.jacobian(&q), sys.jacobian_fd(&q));
         assert!((ja - &jf).amax() < 1e-6 * jf.amax(), "{}", jf.amax());
         // and stage 2 recovers the geometry from the nominal start, both radial roots included
-        let nominal = SymmetricHexapod::default().build().unwrap().in_home_frame().unwrap();
+        let nominal = SymmetricHexapod::default()
+            .build()
+            .unwrap()
+            .in_home_frame()
+            .unwrap();
         let s2 = stage2(&pairs, &nominal, &g.home_lengths());
         assert!(s2.rms < 1e-6, "{}", s2.rms);
         let geo = s2.geometry([0, 0, 0, 0, 0, 0], &nominal).unwrap();
@@ -358,74 +472,5 @@ mod tests {
             assert!((r0 * r1 - (h.base[j].norm() * h.platform[j].norm())).abs() < 1e-6 * r0 * r1);
         }
         assert!(geo.platform[1].x > 0.0);
-    }
-}
-
-/// Evaluation budget of stage 2 (the crate's `patience`: at most 10·(7+1) = 80 residual
-/// evaluations). A consistent branch converges in under 10 from the nominal; an inconsistent one
-/// (wrong mirror choice for some pair) has no exact solution and is handed to stage 3 wherever its
-/// budget ends, since stage 3 decides on the raw lengths.
-const STAGE2_PATIENCE: usize = 10;
-
-/// Stage 2 from the nominal directions.
-///
-/// `home` are the measured home lengths; `pairs` one invariant set per pair (1,k).
-pub fn stage2(pairs: &[PairInvariants], nominal: &HomeGeometry, home: &[f64; 6]) -> Stage2Result {
-    let nominal_dirs: [Vector3<f64>; 6] = std::array::from_fn(|j| {
-        let b = nominal.platform[j];
-        if j == 0 || b.norm() == 0.0 { Vector3::zeros() } else { b / b.norm() }
-    });
-    let start = params_from_dirs(&nominal_dirs);
-    let problem = Problem { sys: System { pairs }, p: nalgebra::SVector::<f64, 7>::from(start) };
-    let (problem, report) = LevenbergMarquardt::new().with_patience(STAGE2_PATIENCE).minimize(problem);
-    let p = problem.p;
-    let (r, u) = problem.sys.residuals(p.as_slice());
-    let jac = problem.sys.jacobian(p.as_slice());
-    let sv = jac.singular_values();
-    let mut svs: Vec<f64> = sv.iter().cloned().collect();
-    svs.sort_by(|a, b| b.total_cmp(a));
-    svs.resize(7, 0.0);
-    let singular_values: [f64; 7] = std::array::from_fn(|i| svs[i]);
-    let rank_deficient = singular_values[6] <= 1e-7 * singular_values[0];
-    let directions = dir_from_params(p.as_slice());
-    let radii = std::array::from_fn(|j| {
-        if j == 0 { None } else { radial_roots(&u[j], &directions[j], home[j]) }
-    });
-    Stage2Result {
-        directions,
-        u,
-        rms: (r.norm_squared() / r.len().max(1) as f64).sqrt(),
-        singular_values,
-        rank_deficient,
-        radii,
-        evaluations: report.number_of_evaluations,
-    }
-}
-
-impl Stage2Result {
-    /// The geometry for a choice of radial root per leg (`choice[j]` = 0 or 1; index 0 ignored);
-    /// a₁ is taken from `fill` (it is not identified). `None` if a chosen root does not exist.
-    pub fn geometry(&self, choice: [usize; 6], fill: &HomeGeometry) -> Option<HomeGeometry> {
-        let mut g = HomeGeometry { base: fill.base, platform: [Vector3::zeros(); 6] };
-        for j in 1..6 {
-            let r = self.radii[j]?[choice[j]];
-            g.platform[j] = self.directions[j] * r;
-            g.base[j] = self.u[j] / r;
-        }
-        g.platform[1].y = 0.0;
-        g.platform[1].z = 0.0;
-        g.platform[2].z = 0.0;
-        Some(g)
-    }
-
-    /// The root per leg closest to the nominal |b_j|.
-    pub fn nearest_choice(&self, nominal: &HomeGeometry) -> [usize; 6] {
-        std::array::from_fn(|j| match (j, self.radii[j]) {
-            (0, _) | (_, None) => 0,
-            (_, Some([r0, r1])) => {
-                let n = nominal.platform[j].norm();
-                if (r0 - n).abs() <= (r1 - n).abs() { 0 } else { 1 }
-            }
-        })
     }
 }

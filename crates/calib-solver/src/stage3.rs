@@ -90,7 +90,13 @@ pub struct Stage3Options {
 
 impl Default for Stage3Options {
     fn default() -> Self {
-        Stage3Options { patience: 4, max_iterations: 100, ftol: 1e-10, xtol: 1e-12, stall_above_rms: f64::INFINITY }
+        Stage3Options {
+            patience: 4,
+            max_iterations: 100,
+            ftol: 1e-10,
+            xtol: 1e-12,
+            stall_above_rms: f64::INFINITY,
+        }
     }
 }
 
@@ -112,7 +118,13 @@ pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) ->
     let mut lambda = 1e-3;
     let mut termination = Termination::MaxEvaluations;
     if !cost.is_finite() {
-        return Refinement { rms: f64::NAN, ssr: f64::NAN, params: x, evaluations, termination: Termination::Failed("non-finite start".into()) };
+        return Refinement {
+            rms: f64::NAN,
+            ssr: f64::NAN,
+            params: x,
+            evaluations,
+            termination: Termination::Failed("non-finite start".into()),
+        };
     }
     let rows_of_pose = model.pose_rows();
     let m = r.len() as f64;
@@ -176,7 +188,8 @@ pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) ->
             let Some(ch) = s.cholesky() else {
                 lambda *= 4.0;
                 if lambda > 1e16 {
-                    termination = Termination::Failed("damped normal equations not positive definite".into());
+                    termination =
+                        Termination::Failed("damped normal equations not positive definite".into());
                     break 'outer;
                 }
                 continue;
@@ -218,7 +231,13 @@ pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) ->
             }
         }
     }
-    Refinement { rms: (cost / r.len() as f64).sqrt(), ssr: cost, params: x, evaluations, termination }
+    Refinement {
+        rms: (cost / r.len() as f64).sqrt(),
+        ssr: cost,
+        params: x,
+        evaluations,
+        termination,
+    }
 }
 
 /// Levenberg–Marquardt of the `levenberg-marquardt` crate (dense QR of the whole Jacobian) from
@@ -265,12 +284,22 @@ pub struct PointStd {
 impl PointStd {
     /// RMS over the identified base points of the 3-D standard deviation `√(σx² + σy² + σz²)`.
     pub fn rms_base(&self) -> f64 {
-        let v: Vec<f64> = self.base.iter().flatten().map(|s| s.norm_squared()).collect();
+        let v: Vec<f64> = self
+            .base
+            .iter()
+            .flatten()
+            .map(|s| s.norm_squared())
+            .collect();
         (v.iter().sum::<f64>() / v.len().max(1) as f64).sqrt()
     }
     /// RMS over b₂..b₆ of the 3-D standard deviation.
     pub fn rms_platform(&self) -> f64 {
-        (self.platform[1..].iter().map(|s| s.norm_squared()).sum::<f64>() / 5.0).sqrt()
+        (self.platform[1..]
+            .iter()
+            .map(|s| s.norm_squared())
+            .sum::<f64>()
+            / 5.0)
+            .sqrt()
     }
 }
 
@@ -286,17 +315,31 @@ pub fn covariance_std(model: &LengthModel, x: &DVector<f64>, sigma: f64) -> Poin
     let smax = svd.singular_values.max();
     let cut = 1e-10 * smax;
     let rank = svd.singular_values.iter().filter(|s| **s > cut).count();
-    let smin = svd.singular_values.iter().cloned().fold(f64::INFINITY, f64::min);
+    let smin = svd
+        .singular_values
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
     let vt = svd.v_t.expect("requested");
     let n = model.n_params();
     // diag of V Σ⁻² Vᵀ
     let mut var = vec![0.0; n];
     for (k, s) in svd.singular_values.iter().enumerate() {
-        let w = if *s > cut { 1.0 / (s * s) } else { f64::INFINITY };
+        let w = if *s > cut {
+            1.0 / (s * s)
+        } else {
+            f64::INFINITY
+        };
         for (i, v) in var.iter_mut().enumerate() {
             let e = vt[(k, i)];
             if e != 0.0 {
-                *v += if w.is_finite() { w * e * e } else if e.abs() > 1e-8 { f64::INFINITY } else { 0.0 };
+                *v += if w.is_finite() {
+                    w * e * e
+                } else if e.abs() > 1e-8 {
+                    f64::INFINITY
+                } else {
+                    0.0
+                };
             }
         }
     }
@@ -305,8 +348,12 @@ pub fn covariance_std(model: &LengthModel, x: &DVector<f64>, sigma: f64) -> Poin
     let base = std::array::from_fn(|p| {
         ident[p].then(|| Vector3::from_fn(|c, _| sd(model.param_index(p, c))))
     });
-    let platform = std::array::from_fn(|p| Vector3::from_fn(|c, _| sd(model.param_index(6 + p, c))));
-    let dummy = HomeGeometry { base: [Vector3::zeros(); 6], platform: [Vector3::zeros(); 6] };
+    let platform =
+        std::array::from_fn(|p| Vector3::from_fn(|c, _| sd(model.param_index(6 + p, c))));
+    let dummy = HomeGeometry {
+        base: [Vector3::zeros(); 6],
+        platform: [Vector3::zeros(); 6],
+    };
     let angle_sd = DVector::from_iterator(n, (0..n).map(|i| sigma * var[i].sqrt()));
     let (_, angles) = model.unpack(&angle_sd, &dummy);
     PointStd {
@@ -315,6 +362,10 @@ pub fn covariance_std(model: &LengthModel, x: &DVector<f64>, sigma: f64) -> Poin
         angles,
         rank,
         n_params: n,
-        condition: if smin > 0.0 { smax / smin } else { f64::INFINITY },
+        condition: if smin > 0.0 {
+            smax / smin
+        } else {
+            f64::INFINITY
+        },
     }
 }

@@ -49,7 +49,11 @@ pub fn builtin(name: &str) -> Result<Geometry, ModelError> {
         Some(b) => parse_robot(b.toml),
         None => Err(ModelError::UnknownBuiltin {
             name: name.to_string(),
-            known: BUILTINS.iter().map(|b| b.name).collect::<Vec<_>>().join(", "),
+            known: BUILTINS
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(", "),
         }),
     }
 }
@@ -93,13 +97,21 @@ impl SymmetricHexapod {
         let base = std::array::from_fn(|i| {
             let half = if i % 2 == 1 { 0.5 } else { -0.5 };
             let ang = (120.0 * (i / 2) as f64 + half * self.base_separation_deg).to_radians();
-            Vector3::new(self.base_radius * ang.cos(), self.base_radius * ang.sin(), 0.0)
+            Vector3::new(
+                self.base_radius * ang.cos(),
+                self.base_radius * ang.sin(),
+                0.0,
+            )
         });
         let platform = std::array::from_fn(|i| {
             let half = if i % 2 == 1 { -0.5 } else { 0.5 };
-            let ang =
-                (120.0 * i.div_ceil(2) as f64 - 60.0 + half * self.platform_separation_deg).to_radians();
-            Vector3::new(self.platform_radius * ang.cos(), self.platform_radius * ang.sin(), 0.0)
+            let ang = (120.0 * i.div_ceil(2) as f64 - 60.0 + half * self.platform_separation_deg)
+                .to_radians();
+            Vector3::new(
+                self.platform_radius * ang.cos(),
+                self.platform_radius * ang.sin(),
+                0.0,
+            )
         });
         (base, platform)
     }
@@ -124,7 +136,10 @@ impl SymmetricHexapod {
             ),
             base,
             platform,
-            Pose::new(Matrix3::identity(), Vector3::new(0.0, 0.0, self.home_height)),
+            Pose::new(
+                Matrix3::identity(),
+                Vector3::new(0.0, 0.0, self.home_height),
+            ),
         )
     }
 }

@@ -156,12 +156,18 @@ fn hint_suffix(hint: &Option<String>) -> String {
 impl ModelError {
     /// A [`ModelError::MissingKey`] at `key`, without a hint.
     pub fn missing(key: impl Into<String>) -> ModelError {
-        ModelError::MissingKey { key: key.into(), hint: None }
+        ModelError::MissingKey {
+            key: key.into(),
+            hint: None,
+        }
     }
 
     /// A [`ModelError::MissingKey`] at `key` with an explanation.
     pub fn missing_with_hint(key: impl Into<String>, hint: impl Into<String>) -> ModelError {
-        ModelError::MissingKey { key: key.into(), hint: Some(hint.into()) }
+        ModelError::MissingKey {
+            key: key.into(),
+            hint: Some(hint.into()),
+        }
     }
 
     /// The key path this error is about, if it is about a key of a file.

@@ -33,11 +33,16 @@ use crate::rotation::Pose;
 pub const MAX_LENGTH_MM: f64 = 1e5;
 
 fn syntax(e: toml::de::Error) -> ModelError {
-    ModelError::Syntax { message: e.to_string().trim_end().to_string() }
+    ModelError::Syntax {
+        message: e.to_string().trim_end().to_string(),
+    }
 }
 
 fn invalid(key: impl Into<String>, problem: impl Into<String>) -> ModelError {
-    ModelError::InvalidKey { key: key.into(), problem: problem.into() }
+    ModelError::InvalidKey {
+        key: key.into(),
+        problem: problem.into(),
+    }
 }
 
 fn check_units(units: &Option<String>) -> Result<(), ModelError> {
@@ -45,7 +50,9 @@ fn check_units(units: &Option<String>) -> Result<(), ModelError> {
         None | Some("mm") => Ok(()),
         Some(other) => Err(invalid(
             "units",
-            format!("unknown units \"{other}\": only \"mm\" is supported (convert lengths to millimetres)"),
+            format!(
+                "unknown units \"{other}\": only \"mm\" is supported (convert lengths to millimetres)"
+            ),
         )),
     }
 }
@@ -66,18 +73,35 @@ const ROBOT_KEYS: &[(&str, Keys)] = &[
     ("units", Keys::Value),
     ("base", Keys::Value),
     ("platform", Keys::Value),
-    ("home", Keys::Table(&[("position", Keys::Value), ("rotation", Keys::Value)])),
+    (
+        "home",
+        Keys::Table(&[("position", Keys::Value), ("rotation", Keys::Value)]),
+    ),
     ("limits", Keys::Table(&[("leg_length", Keys::Value)])),
 ];
 
 const MEASUREMENT_KEYS: &[(&str, Keys)] = &[
     ("units", Keys::Value),
     ("home", Keys::Value),
-    ("pair", Keys::Tables(&[("clamped", Keys::Value), ("driven", Keys::Value), ("poses", Keys::Value)])),
+    (
+        "pair",
+        Keys::Tables(&[
+            ("clamped", Keys::Value),
+            ("driven", Keys::Value),
+            ("poses", Keys::Value),
+        ]),
+    ),
 ];
 
 const PROTOCOL_KEYS: &[(&str, Keys)] = &[
-    ("noise", Keys::Table(&[("kind", Keys::Value), ("amplitude", Keys::Value), ("sigma", Keys::Value)])),
+    (
+        "noise",
+        Keys::Table(&[
+            ("kind", Keys::Value),
+            ("amplitude", Keys::Value),
+            ("sigma", Keys::Value),
+        ]),
+    ),
     ("seed", Keys::Value),
     (
         "pair",
@@ -105,7 +129,10 @@ fn walk_keys(prefix: &str, table: &toml::Table, known: &[(&str, Keys)], out: &mu
         match known.iter().find(|(k, _)| k == name) {
             None => {
                 let names: Vec<&str> = known.iter().map(|(k, _)| *k).collect();
-                out.push(format!("unknown key `{path}` ignored (known: {})", names.join(", ")));
+                out.push(format!(
+                    "unknown key `{path}` ignored (known: {})",
+                    names.join(", ")
+                ));
             }
             Some((_, Keys::Value)) => {}
             Some((_, Keys::Table(sub))) => {
@@ -126,11 +153,17 @@ fn walk_keys(prefix: &str, table: &toml::Table, known: &[(&str, Keys)], out: &mu
 
 fn point(key: &str, v: &[f64]) -> Result<Vector3<f64>, ModelError> {
     if v.len() != 3 {
-        return Err(invalid(key, format!("a point has 3 coordinates, got {}", v.len())));
+        return Err(invalid(
+            key,
+            format!("a point has 3 coordinates, got {}", v.len()),
+        ));
     }
     for (c, x) in v.iter().enumerate() {
         if !x.is_finite() {
-            return Err(invalid(format!("{key}[{c}]"), format!("not a finite number ({x})")));
+            return Err(invalid(
+                format!("{key}[{c}]"),
+                format!("not a finite number ({x})"),
+            ));
         }
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
@@ -139,7 +172,10 @@ fn point(key: &str, v: &[f64]) -> Result<Vector3<f64>, ModelError> {
 fn six_points(key: &str, v: &Option<Vec<Vec<f64>>>) -> Result<[Vector3<f64>; 6], ModelError> {
     let v = v.as_ref().ok_or_else(|| ModelError::missing(key))?;
     if v.len() != 6 {
-        return Err(invalid(key, format!("expected 6 points (one per leg), got {}", v.len())));
+        return Err(invalid(
+            key,
+            format!("expected 6 points (one per leg), got {}", v.len()),
+        ));
     }
     let mut out = [Vector3::zeros(); 6];
     for (i, p) in v.iter().enumerate() {
@@ -213,13 +249,18 @@ pub fn parse_robot_with_warnings(text: &str) -> Result<(Geometry, Vec<String>), 
     let home = raw.home.ok_or_else(|| ModelError::missing("home"))?;
     let position = point(
         "home.position",
-        home.position.as_deref().ok_or_else(|| ModelError::missing("home.position"))?,
+        home.position
+            .as_deref()
+            .ok_or_else(|| ModelError::missing("home.position"))?,
     )?;
     let rotation = match &home.rotation {
         None => Matrix3::identity(),
         Some(rows) => {
             if rows.len() != 3 {
-                return Err(invalid("home.rotation", format!("expected 3 rows, got {}", rows.len())));
+                return Err(invalid(
+                    "home.rotation",
+                    format!("expected 3 rows, got {}", rows.len()),
+                ));
             }
             let mut m = Matrix3::zeros();
             for (r, row) in rows.iter().enumerate() {
@@ -230,19 +271,23 @@ pub fn parse_robot_with_warnings(text: &str) -> Result<(Geometry, Vec<String>), 
         }
     };
     let name = raw.name.unwrap_or_else(|| "unnamed".to_string());
-    let mut g = Geometry::new(name, base, platform, Pose::new(rotation, position)).map_err(|e| match e {
-        ModelError::NotARotation { .. } => e.at_key("home.rotation"),
-        ModelError::ZeroLengthLeg { .. } => e.at_key("home"),
-        ModelError::CoincidentPlatform { .. } => e.at_key("platform"),
-        _ => e.at_key("base"),
-    })?;
+    let mut g = Geometry::new(name, base, platform, Pose::new(rotation, position)).map_err(
+        |e| match e {
+            ModelError::NotARotation { .. } => e.at_key("home.rotation"),
+            ModelError::ZeroLengthLeg { .. } => e.at_key("home"),
+            ModelError::CoincidentPlatform { .. } => e.at_key("platform"),
+            _ => e.at_key("base"),
+        },
+    )?;
     if let Some(limits) = raw.limits
         && let Some(stroke) = limits.leg_length
     {
         if stroke.len() != 2 {
             return Err(invalid("limits.leg_length", "expected [min, max]"));
         }
-        g = g.with_stroke([stroke[0], stroke[1]]).map_err(|e| e.at_key("limits.leg_length"))?;
+        g = g
+            .with_stroke([stroke[0], stroke[1]])
+            .map_err(|e| e.at_key("limits.leg_length"))?;
     }
     Ok((g, warnings))
 }
@@ -270,9 +315,15 @@ pub fn write_robot(g: &Geometry, comment: &[&str]) -> String {
     }
     let _ = writeln!(s, "name = {}", toml_string(g.name()));
     let _ = writeln!(s, "units = \"mm\"");
-    let _ = writeln!(s, "# base[i]: attachment point A of leg i+1, in the base frame");
+    let _ = writeln!(
+        s,
+        "# base[i]: attachment point A of leg i+1, in the base frame"
+    );
     let _ = writeln!(s, "base = {}", fmt_points(g.base()));
-    let _ = writeln!(s, "# platform[i]: attachment point B of leg i+1, in the platform frame");
+    let _ = writeln!(
+        s,
+        "# platform[i]: attachment point B of leg i+1, in the platform frame"
+    );
     let _ = writeln!(s, "platform = {}", fmt_points(g.platform()));
     let _ = writeln!(s, "\n[home]");
     let _ = writeln!(s, "position = {}", fmt_point(&g.home().position));
@@ -323,7 +374,10 @@ pub struct MeasurementChecks {
 
 impl Default for MeasurementChecks {
     fn default() -> Self {
-        MeasurementChecks { clamp_tolerance: 0.01, identical_tolerance: 1e-6 }
+        MeasurementChecks {
+            clamp_tolerance: 0.01,
+            identical_tolerance: 1e-6,
+        }
     }
 }
 
@@ -351,7 +405,9 @@ fn length(key: String, x: f64) -> Result<f64, ModelError> {
     if x > MAX_LENGTH_MM {
         return Err(invalid(
             key,
-            format!("absurd length {x} mm (more than {MAX_LENGTH_MM} mm): lengths are in millimetres"),
+            format!(
+                "absurd length {x} mm (more than {MAX_LENGTH_MM} mm): lengths are in millimetres"
+            ),
         ));
     }
     Ok(x)
@@ -359,7 +415,10 @@ fn length(key: String, x: f64) -> Result<f64, ModelError> {
 
 fn six_lengths(key: &str, v: &[f64]) -> Result<[f64; 6], ModelError> {
     if v.len() != 6 {
-        return Err(invalid(key, format!("expected 6 leg lengths (legs 1..6), got {}", v.len())));
+        return Err(invalid(
+            key,
+            format!("expected 6 leg lengths (legs 1..6), got {}", v.len()),
+        ));
     }
     let mut out = [0.0; 6];
     for i in 0..6 {
@@ -370,7 +429,10 @@ fn six_lengths(key: &str, v: &[f64]) -> Result<[f64; 6], ModelError> {
 
 fn clamped_pair(key: &str, v: &[i64]) -> Result<ClampedPair, ModelError> {
     if v.len() != 2 {
-        return Err(invalid(key, format!("a pair clamps 2 legs, got {}", v.len())));
+        return Err(invalid(
+            key,
+            format!("a pair clamps 2 legs, got {}", v.len()),
+        ));
     }
     ClampedPair::new(v[0], v[1]).map_err(|e| e.at_key(key))
 }
@@ -415,7 +477,12 @@ pub fn parse_measurements_with_warnings(
     let raw: RawMeasurements = toml::from_str(text).map_err(syntax)?;
     let warnings = unknown_keys(text, MEASUREMENT_KEYS)?;
     check_units(&raw.units)?;
-    let home = six_lengths("home", raw.home.as_deref().ok_or_else(|| ModelError::missing("home"))?)?;
+    let home = six_lengths(
+        "home",
+        raw.home
+            .as_deref()
+            .ok_or_else(|| ModelError::missing("home"))?,
+    )?;
     let raw_pairs = raw.pair.unwrap_or_default();
     if raw_pairs.is_empty() {
         return Err(no_pairs());
@@ -425,13 +492,18 @@ pub fn parse_measurements_with_warnings(
         let key = format!("pair[{b}]");
         let pair = clamped_pair(
             &format!("{key}.clamped"),
-            rp.clamped.as_deref().ok_or_else(|| ModelError::missing(format!("{key}.clamped")))?,
+            rp.clamped
+                .as_deref()
+                .ok_or_else(|| ModelError::missing(format!("{key}.clamped")))?,
         )?;
         let driven = match rp.driven {
             None => None,
             Some(d) => {
                 if !(1..=6).contains(&d) {
-                    return Err(invalid(format!("{key}.driven"), format!("leg number {d} is outside 1..6")));
+                    return Err(invalid(
+                        format!("{key}.driven"),
+                        format!("leg number {d} is outside 1..6"),
+                    ));
                 }
                 let d = (d - 1) as usize;
                 if pair.is_clamped(d) {
@@ -472,7 +544,8 @@ pub fn parse_measurements_with_warnings(
             }
             let free = pair.free_legs();
             let same = |x: &[f64; 6], y: &[f64; 6]| {
-                free.iter().all(|&j| (x[j] - y[j]).abs() <= checks.identical_tolerance)
+                free.iter()
+                    .all(|&j| (x[j] - y[j]).abs() <= checks.identical_tolerance)
             };
             if same(&l, &home) {
                 return Err(invalid(
@@ -483,12 +556,18 @@ pub fn parse_measurements_with_warnings(
             if let Some(prev) = poses.iter().position(|p| same(p, &l)) {
                 return Err(invalid(
                     pkey,
-                    format!("pose is identical to pose {prev} of this pair: each pose must be a different angle"),
+                    format!(
+                        "pose is identical to pose {prev} of this pair: each pose must be a different angle"
+                    ),
                 ));
             }
             poses.push(l);
         }
-        pairs.push(PairMeasurements { pair, driven, poses });
+        pairs.push(PairMeasurements {
+            pair,
+            driven,
+            poses,
+        });
     }
     Ok((Measurements { home, pairs }, warnings))
 }
@@ -657,7 +736,10 @@ pub(crate) enum PoseAngleProblem {
 fn nonneg(key: &str, x: Option<f64>, hint: &str) -> Result<f64, ModelError> {
     let x = x.ok_or_else(|| ModelError::missing_with_hint(key, hint))?;
     if !x.is_finite() || x < 0.0 {
-        return Err(invalid(key, format!("must be a finite number >= 0, got {x}")));
+        return Err(invalid(
+            key,
+            format!("must be a finite number >= 0, got {x}"),
+        ));
     }
     Ok(x)
 }
@@ -668,12 +750,13 @@ fn parse_noise(n: &RawNoise) -> Result<Noise, ModelError> {
         None => "no `kind` (which means no noise)".to_string(),
     };
     let stray = |key: &str, fix: &str| {
-        invalid(format!("noise.{key}"), format!("`{key}` is not used with {shown}: {fix}"))
+        invalid(
+            format!("noise.{key}"),
+            format!("`{key}` is not used with {shown}: {fix}"),
+        )
     };
-    const AMPLITUDE_FIX: &str =
-        "uniform noise on [-amplitude, amplitude] needs kind = \"uniform\"; otherwise remove `amplitude`";
-    const SIGMA_FIX: &str =
-        "Gaussian noise of standard deviation sigma needs kind = \"gaussian\"; otherwise remove `sigma`";
+    const AMPLITUDE_FIX: &str = "uniform noise on [-amplitude, amplitude] needs kind = \"uniform\"; otherwise remove `amplitude`";
+    const SIGMA_FIX: &str = "Gaussian noise of standard deviation sigma needs kind = \"gaussian\"; otherwise remove `sigma`";
     match n.kind.as_deref() {
         None | Some("none") => {
             if n.amplitude.is_some() {
@@ -708,7 +791,9 @@ fn parse_noise(n: &RawNoise) -> Result<Noise, ModelError> {
         }
         Some(other) => Err(invalid(
             "noise.kind",
-            format!("unknown noise kind \"{other}\" (expected \"uniform\", \"gaussian\" or \"none\")"),
+            format!(
+                "unknown noise kind \"{other}\" (expected \"uniform\", \"gaussian\" or \"none\")"
+            ),
         )),
     }
 }
@@ -761,7 +846,9 @@ pub fn parse_protocol_with_warnings(text: &str) -> Result<(Protocol, Vec<String>
         let key = format!("pair[{b}]");
         let pair = clamped_pair(
             &format!("{key}.clamped"),
-            rp.clamped.as_deref().ok_or_else(|| ModelError::missing(format!("{key}.clamped")))?,
+            rp.clamped
+                .as_deref()
+                .ok_or_else(|| ModelError::missing(format!("{key}.clamped")))?,
         )?;
         if let Some(a) = &rp.angles {
             if a.is_empty() {
@@ -776,11 +863,17 @@ pub fn parse_protocol_with_warnings(text: &str) -> Result<(Protocol, Vec<String>
                 }
             }
         }
-        let angles: Option<Vec<f64>> = rp.angles.as_ref().map(|a| a.iter().map(|x| x.to_radians()).collect());
+        let angles: Option<Vec<f64>> = rp
+            .angles
+            .as_ref()
+            .map(|a| a.iter().map(|x| x.to_radians()).collect());
         let motion = match (rp.driven, &rp.lengths) {
             (Some(d), Some(lengths)) => {
                 if !(1..=6).contains(&d) {
-                    return Err(invalid(format!("{key}.driven"), format!("leg number {d} is outside 1..6")));
+                    return Err(invalid(
+                        format!("{key}.driven"),
+                        format!("leg number {d} is outside 1..6"),
+                    ));
                 }
                 let leg = (d - 1) as usize;
                 if pair.is_clamped(leg) {
@@ -800,10 +893,18 @@ pub fn parse_protocol_with_warnings(text: &str) -> Result<(Protocol, Vec<String>
                 {
                     return Err(invalid(
                         format!("{key}.angles"),
-                        format!("{} angles given as hints for {} lengths", a.len(), lengths.len()),
+                        format!(
+                            "{} angles given as hints for {} lengths",
+                            a.len(),
+                            lengths.len()
+                        ),
                     ));
                 }
-                Motion::Driven { leg, lengths: lengths.clone(), hints: angles }
+                Motion::Driven {
+                    leg,
+                    lengths: lengths.clone(),
+                    hints: angles,
+                }
             }
             (Some(_), None) => {
                 return Err(ModelError::missing_with_hint(
@@ -827,7 +928,7 @@ pub fn parse_protocol_with_warnings(text: &str) -> Result<(Protocol, Vec<String>
                                 return Err(invalid(
                                     format!("{key}.angles[{i}]"),
                                     format!(
-                                        "angle {x}° is (within {MIN_ANGLE_SEPARATION_DEG}°) zero: that pose is the home pose, and a measurement pose must turn the platform away from home"
+                                        "angle {x}° is within {MIN_ANGLE_SEPARATION_DEG}° of 0: that pose is the home pose, and a measurement pose must turn the platform away from home"
                                     ),
                                 ));
                             }
@@ -873,13 +974,23 @@ fn degrees_for(radians: f64) -> f64 {
     for k in 0..=32u64 {
         // 0, +1, -1, +2, -2, ... ulps from d0
         let step = k.div_ceil(2);
-        let candidate_bits = if k % 2 == 1 { bits.checked_add(step) } else { bits.checked_sub(step) };
-        let Some(c) = candidate_bits.map(f64::from_bits) else { continue };
+        let candidate_bits = if k % 2 == 1 {
+            bits.checked_add(step)
+        } else {
+            bits.checked_sub(step)
+        };
+        let Some(c) = candidate_bits.map(f64::from_bits) else {
+            continue;
+        };
         if !c.is_finite() || c <= 0.0 {
             continue;
         }
         let miss = (c.to_radians() - target).abs();
-        let key = if miss == 0.0 { (0.0, format!("{c:?}").len()) } else { (miss, usize::MAX) };
+        let key = if miss == 0.0 {
+            (0.0, format!("{c:?}").len())
+        } else {
+            (miss, usize::MAX)
+        };
         if key < best_key {
             best_key = key;
             best = c;
@@ -912,8 +1023,13 @@ pub fn write_protocol(p: &Protocol, comment: &[&str]) -> String {
     }
     let _ = match p.noise {
         Noise::None => writeln!(s, "noise = {{ kind = \"none\" }}"),
-        Noise::Uniform { amplitude } => writeln!(s, "noise = {{ kind = \"uniform\", amplitude = {amplitude:?} }}"),
-        Noise::Gaussian { sigma } => writeln!(s, "noise = {{ kind = \"gaussian\", sigma = {sigma:?} }}"),
+        Noise::Uniform { amplitude } => writeln!(
+            s,
+            "noise = {{ kind = \"uniform\", amplitude = {amplitude:?} }}"
+        ),
+        Noise::Gaussian { sigma } => {
+            writeln!(s, "noise = {{ kind = \"gaussian\", sigma = {sigma:?} }}")
+        }
     };
     let _ = writeln!(s, "seed = {}", p.seed);
     for pp in &p.pairs {
@@ -924,11 +1040,18 @@ pub fn write_protocol(p: &Protocol, comment: &[&str]) -> String {
                 let deg: Vec<f64> = a.iter().map(|x| degrees_for(*x)).collect();
                 let _ = writeln!(s, "angles = {}", fmt_list(&deg));
             }
-            Motion::Driven { leg, lengths, hints } => {
+            Motion::Driven {
+                leg,
+                lengths,
+                hints,
+            } => {
                 let _ = writeln!(s, "driven = {}\nlengths = {}", leg + 1, fmt_list(lengths));
                 if let Some(h) = hints {
                     let deg: Vec<f64> = h.iter().map(|x| degrees_for(*x)).collect();
-                    let _ = writeln!(s, "# approximate angles: for each length, the nearer of its two angles is meant");
+                    let _ = writeln!(
+                        s,
+                        "# approximate angles: for each length, the nearer of its two angles is meant"
+                    );
                     let _ = writeln!(s, "angles = {}", fmt_list(&deg));
                 }
             }

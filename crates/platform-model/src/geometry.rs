@@ -111,7 +111,10 @@ impl Geometry {
         };
         for (i, l) in g.home_lengths().iter().enumerate() {
             if *l < COINCIDENCE_TOLERANCE_MM {
-                return Err(ModelError::ZeroLengthLeg { leg: i + 1, length: *l });
+                return Err(ModelError::ZeroLengthLeg {
+                    leg: i + 1,
+                    length: *l,
+                });
             }
         }
         Ok(g)
@@ -135,7 +138,12 @@ impl Geometry {
         }
         for (i, l) in self.home_lengths().iter().enumerate() {
             if *l < min || *l > max {
-                return Err(ModelError::HomeOutsideStroke { leg: i + 1, length: *l, min, max });
+                return Err(ModelError::HomeOutsideStroke {
+                    leg: i + 1,
+                    length: *l,
+                    min,
+                    max,
+                });
             }
         }
         self.stroke = Some(stroke);
@@ -199,7 +207,11 @@ impl Geometry {
         let a = self.in_home_frame()?;
         let b = other.in_home_frame()?;
         Ok((0..6)
-            .map(|i| (a.base[i] - b.base[i]).norm().max((a.platform[i] - b.platform[i]).norm()))
+            .map(|i| {
+                (a.base[i] - b.base[i])
+                    .norm()
+                    .max((a.platform[i] - b.platform[i]).norm())
+            })
             .fold(0.0, f64::max))
     }
 }

@@ -95,5 +95,8 @@ pub fn load_robot(spec: &str) -> Result<Geometry, ModelError> {
 
 /// Reads a whole text file, with an error naming the path.
 pub fn read_file(path: &str) -> Result<String, ModelError> {
-    std::fs::read_to_string(path).map_err(|e| ModelError::Io { path: path.to_string(), message: e.to_string() })
+    std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+        path: path.to_string(),
+        message: e.to_string(),
+    })
 }

@@ -109,7 +109,10 @@ impl LegSinusoid {
     /// Smallest and largest length over a full turn.
     pub fn length_range(&self) -> [f64; 2] {
         let r = self.amplitude();
-        [(self.k - 2.0 * r).max(0.0).sqrt(), (self.k + 2.0 * r).sqrt()]
+        [
+            (self.k - 2.0 * r).max(0.0).sqrt(),
+            (self.k + 2.0 * r).sqrt(),
+        ]
     }
     /// The two angles in (−π, π] where the length is `length`, or `None` if it is never reached.
     /// When the length is an extremum both entries are the same angle.
@@ -256,10 +259,20 @@ impl Geometry {
         let [min, max] = stroke;
         for (i, l) in home.iter().enumerate() {
             if *l < min || *l > max {
-                return Err(ModelError::HomeOutsideStroke { leg: i + 1, length: *l, min, max });
+                return Err(ModelError::HomeOutsideStroke {
+                    leg: i + 1,
+                    length: *l,
+                    min,
+                    max,
+                });
             }
         }
-        let mut out = AngleInterval { lo: -PI, hi: PI, lo_leg: None, hi_leg: None };
+        let mut out = AngleInterval {
+            lo: -PI,
+            hi: PI,
+            lo_leg: None,
+            hi_leg: None,
+        };
         for leg in pair.free_legs() {
             let s = self.leg_sinusoid(pair, leg);
             for limit in [min, max] {

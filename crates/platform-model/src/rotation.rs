@@ -118,7 +118,12 @@ impl Pose {
     /// let turned = Pose::identity().rotated_about(&Vector3::zeros(), &Unit::new_normalize(Vector3::z()), 0.5);
     /// approx::assert_relative_eq!(turned.rotation.determinant(), 1.0, epsilon = 1e-14);
     /// ```
-    pub fn rotated_about(&self, pivot: &Vector3<f64>, axis: &Unit<Vector3<f64>>, theta: f64) -> Pose {
+    pub fn rotated_about(
+        &self,
+        pivot: &Vector3<f64>,
+        axis: &Unit<Vector3<f64>>,
+        theta: f64,
+    ) -> Pose {
         let r = rodrigues(axis, theta);
         Pose {
             rotation: r * self.rotation,
@@ -170,7 +175,10 @@ mod tests {
             for i in 0..3 {
                 for j in 0..3 {
                     if i == j {
-                        assert!((r[(i, j)] - series[(i, j)]).abs() <= 2.3e-16, "theta {theta}");
+                        assert!(
+                            (r[(i, j)] - series[(i, j)]).abs() <= 2.3e-16,
+                            "theta {theta}"
+                        );
                     } else {
                         assert_relative_eq!(r[(i, j)], series[(i, j)], max_relative = 1e-13);
                     }
@@ -178,7 +186,11 @@ mod tests {
             }
             // symmetric part of the off-diagonal is the (1 − cos θ) v vᵀ term: O(θ²), still exact
             let sym = (r[(0, 1)] + r[(1, 0)]) / 2.0;
-            assert_relative_eq!(sym, 2.0 * (0.5 * theta).sin().powi(2) * v.x * v.y, max_relative = 1e-12);
+            assert_relative_eq!(
+                sym,
+                2.0 * (0.5 * theta).sin().powi(2) * v.x * v.y,
+                max_relative = 1e-12
+            );
         }
     }
 

@@ -11,8 +11,8 @@ use rand_distr::{Distribution, Normal};
 
 use crate::error::ModelError;
 use crate::files::{
-    MIN_ANGLE_SEPARATION_DEG, Measurements, Motion, Noise, PairMeasurements, PoseAngleProblem, Protocol,
-    pose_angle_problem,
+    MIN_ANGLE_SEPARATION_DEG, Measurements, Motion, Noise, PairMeasurements, PoseAngleProblem,
+    Protocol, pose_angle_problem,
 };
 use crate::geometry::Geometry;
 use crate::pair::wrap;
@@ -38,7 +38,11 @@ impl NoiseSource {
             Noise::Gaussian { sigma } => Normal::new(0.0, sigma).ok(),
             _ => None,
         };
-        NoiseSource { rng: ChaCha8Rng::seed_from_u64(seed), noise, normal }
+        NoiseSource {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            noise,
+            normal,
+        }
     }
     fn sample(&mut self) -> f64 {
         match self.noise {
@@ -74,7 +78,11 @@ fn resolve_angles(
 ) -> Result<Vec<f64>, (usize, ModelError)> {
     match motion {
         Motion::Angles(a) => Ok(a.clone()),
-        Motion::Driven { leg, lengths, hints } => lengths
+        Motion::Driven {
+            leg,
+            lengths,
+            hints,
+        } => lengths
             .iter()
             .enumerate()
             .map(|(i, l)| {
@@ -134,7 +142,8 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
             Motion::Angles(_) => ("angles", None),
         };
         let pose_key = |i: usize| format!("pair[{b}].{list}[{i}]");
-        let angles = resolve_angles(g, pp.pair, &pp.motion).map_err(|(i, e)| e.at_key(pose_key(i)))?;
+        let angles =
+            resolve_angles(g, pp.pair, &pp.motion).map_err(|(i, e)| e.at_key(pose_key(i)))?;
         // what a pose is, in messages: "angle θ°" or "length ℓ mm of leg d (angle θ°)"
         let what = |i: usize| match (&pp.motion, driven) {
             (Motion::Driven { lengths, .. }, Some(leg)) => format!(
@@ -198,10 +207,17 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
             }
             poses.push(row);
         }
-        pairs.push(PairMeasurements { pair: pp.pair, driven, poses });
+        pairs.push(PairMeasurements {
+            pair: pp.pair,
+            driven,
+            poses,
+        });
         all_angles.push(angles);
     }
-    Ok(Simulation { measurements: Measurements { home, pairs }, angles: all_angles })
+    Ok(Simulation {
+        measurements: Measurements { home, pairs },
+        angles: all_angles,
+    })
 }
 
 #[cfg(test)]
@@ -211,7 +227,9 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn protocol(noise: Noise, seed: u64, poses: usize) -> Protocol {
-        let angles: Vec<f64> = (0..poses).map(|i| (-0.8 + 1.6 * i as f64 / poses as f64) + 0.01).collect();
+        let angles: Vec<f64> = (0..poses)
+            .map(|i| (-0.8 + 1.6 * i as f64 / poses as f64) + 0.01)
+            .collect();
         Protocol {
             noise,
             seed,
@@ -226,9 +244,23 @@ mod tests {
 
     fn errors(g: &Geometry, p: &Protocol) -> Vec<f64> {
         let noisy = simulate(g, p).unwrap();
-        let exact = simulate(g, &Protocol { noise: Noise::None, ..p.clone() }).unwrap();
-        let mut out: Vec<f64> = (0..6).map(|i| noisy.measurements.home[i] - exact.measurements.home[i]).collect();
-        for (pn, pe) in noisy.measurements.pairs.iter().zip(&exact.measurements.pairs) {
+        let exact = simulate(
+            g,
+            &Protocol {
+                noise: Noise::None,
+                ..p.clone()
+            },
+        )
+        .unwrap();
+        let mut out: Vec<f64> = (0..6)
+            .map(|i| noisy.measurements.home[i] - exact.measurements.home[i])
+            .collect();
+        for (pn, pe) in noisy
+            .measurements
+            .pairs
+            .iter()
+            .zip(&exact.measurements.pairs)
+        {
             for (rn, re) in pn.poses.iter().zip(&pe.poses) {
                 for j in pn.pair.free_legs() {
                     out.push(rn[j] - re[j]);
@@ -241,7 +273,10 @@ mod tests {
     fn mean_sd(v: &[f64]) -> (f64, f64) {
         let n = v.len() as f64;
         let m = v.iter().sum::<f64>() / n;
-        (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
+        (
+            m,
+            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt(),
+        )
     }
 
     #[test]
@@ -254,7 +289,10 @@ mod tests {
         let sigma = a / 3f64.sqrt();
         // mean: 5 standard errors; sd: the sd of a sample sd of uniform noise is about sigma·0.45/√n
         assert!(m.abs() < 5.0 * sigma / n.sqrt(), "mean {m}");
-        assert!((sd - sigma).abs() < 5.0 * 0.45 * sigma / n.sqrt(), "sd {sd} vs {sigma}");
+        assert!(
+            (sd - sigma).abs() < 5.0 * 0.45 * sigma / n.sqrt(),
+            "sd {sd} vs {sigma}"
+        );
         assert!(e.iter().all(|x| x.abs() <= a));
         assert!(e.iter().cloned().fold(0.0f64, f64::max) > 0.99 * a);
     }
@@ -277,7 +315,14 @@ mod tests {
         let p = protocol(Noise::Uniform { amplitude: 0.01 }, 5, 4);
         let a = simulate(&g, &p).unwrap();
         assert_eq!(a, simulate(&g, &p).unwrap());
-        let other = simulate(&g, &Protocol { seed: 6, ..p.clone() }).unwrap();
+        let other = simulate(
+            &g,
+            &Protocol {
+                seed: 6,
+                ..p.clone()
+            },
+        )
+        .unwrap();
         assert_ne!(a.measurements, other.measurements);
         for pm in &a.measurements.pairs {
             for row in &pm.poses {
@@ -292,7 +337,10 @@ mod tests {
         let g = SymmetricHexapod::default().build().unwrap();
         let pair = ClampedPair::new(1, 3).unwrap();
         let truth = [-0.9, -0.2, 0.3, 1.0];
-        let lengths: Vec<f64> = truth.iter().map(|t| g.pair_leg_lengths(pair, *t)[3]).collect();
+        let lengths: Vec<f64> = truth
+            .iter()
+            .map(|t| g.pair_leg_lengths(pair, *t)[3])
+            .collect();
         let hinted = Motion::Driven {
             leg: 3,
             lengths: lengths.clone(),
@@ -303,7 +351,16 @@ mod tests {
             assert_relative_eq!(*a, b, epsilon = 1e-9);
         }
         // without hints, each length maps to one of its two angles, and reproduces the length
-        let free = pair_angles(&g, pair, &Motion::Driven { leg: 3, lengths: lengths.clone(), hints: None }).unwrap();
+        let free = pair_angles(
+            &g,
+            pair,
+            &Motion::Driven {
+                leg: 3,
+                lengths: lengths.clone(),
+                hints: None,
+            },
+        )
+        .unwrap();
         for (t, l) in free.iter().zip(&lengths) {
             assert_relative_eq!(g.pair_leg_lengths(pair, *t)[3], *l, epsilon = 1e-9);
         }

@@ -38,12 +38,15 @@ pub fn arb_geometry() -> impl Strategy<Value = Geometry> {
                 });
                 let platform = std::array::from_fn(|i| {
                     let half = if i % 2 == 1 { -0.5 } else { 0.5 };
-                    let ang = (120.0 * i.div_ceil(2) as f64 - 60.0 + half * sp + jp[i].0).to_radians();
+                    let ang =
+                        (120.0 * i.div_ceil(2) as f64 - 60.0 + half * sp + jp[i].0).to_radians();
                     Vector3::new(rp * ang.cos(), rp * ang.sin(), jp[i].1)
                 });
                 let axis = Unit::new_normalize(Vector3::new(ax, ay, az));
                 let home = Pose::new(rodrigues(&axis, tilt.to_radians()), Vector3::new(ox, oy, h));
-                Geometry::new("random", base, platform, home).ok().filter(|g| g.home_frame().is_ok())
+                Geometry::new("random", base, platform, home)
+                    .ok()
+                    .filter(|g| g.home_frame().is_ok())
             },
         )
 }
@@ -51,8 +54,12 @@ pub fn arb_geometry() -> impl Strategy<Value = Geometry> {
 /// Four well-spread pose angles (radians): two negative, two positive, between 10° and 75° in
 /// magnitude and at least 10° apart.
 pub fn arb_angles() -> impl Strategy<Value = Vec<f64>> {
-    (40.0..75.0f64, 10.0..28.0f64, 10.0..28.0f64, 40.0..75.0f64)
-        .prop_map(|(a, b, c, d)| vec![-a, -b, c, d].into_iter().map(f64::to_radians).collect())
+    (40.0..75.0f64, 10.0..28.0f64, 10.0..28.0f64, 40.0..75.0f64).prop_map(|(a, b, c, d)| {
+        vec![-a, -b, c, d]
+            .into_iter()
+            .map(f64::to_radians)
+            .collect()
+    })
 }
 
 /// The paper's protocol: pairs (1,2)..(1,5), four poses each from [`arb_angles`], no noise.

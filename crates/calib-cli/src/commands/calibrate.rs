@@ -4,7 +4,9 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use calib_solver::{Calibration, CalibrationOptions, Candidate, Origin, PointStd, calibrate, to_user_frames};
+use calib_solver::{
+    Calibration, CalibrationOptions, Candidate, Origin, PointStd, calibrate, to_user_frames,
+};
 use nalgebra::Vector3;
 use platform_model::{Geometry, MeasurementChecks, Measurements, write_robot};
 use serde_json::{Value, json};
@@ -42,7 +44,9 @@ impl Config {
         }
         let sigma = match (args.sigma, args.noise_amplitude) {
             (Some(_), Some(_)) => {
-                return Err(CliError::Usage("give --sigma or --noise-amplitude, not both".into()));
+                return Err(CliError::Usage(
+                    "give --sigma or --noise-amplitude, not both".into(),
+                ));
             }
             (Some(s), None) => Some(s),
             (None, Some(a)) => Some(a / 3f64.sqrt()),
@@ -51,18 +55,29 @@ impl Config {
         if let Some(s) = sigma
             && (!s.is_finite() || s <= 0.0)
         {
-            return Err(CliError::Usage(format!("the noise level must be a positive number of mm, got {s}")));
+            return Err(CliError::Usage(format!(
+                "the noise level must be a positive number of mm, got {s}"
+            )));
         }
         if !args.clamp_tolerance.is_finite() || args.clamp_tolerance < 0.0 {
-            return Err(CliError::Usage(format!("--clamp-tolerance must be >= 0, got {}", args.clamp_tolerance)));
+            return Err(CliError::Usage(format!(
+                "--clamp-tolerance must be >= 0, got {}",
+                args.clamp_tolerance
+            )));
         }
         Ok(Config {
             nominal,
             measurements: args.measurements.clone(),
             json: args.json,
             output: args.output.clone(),
-            checks: MeasurementChecks { clamp_tolerance: args.clamp_tolerance, ..Default::default() },
-            options: CalibrationOptions { sigma, ..Default::default() },
+            checks: MeasurementChecks {
+                clamp_tolerance: args.clamp_tolerance,
+                ..Default::default()
+            },
+            options: CalibrationOptions {
+                sigma,
+                ..Default::default()
+            },
             show: args.show,
         })
     }
@@ -73,7 +88,8 @@ pub fn solve(config: &Config) -> Result<(Geometry, Measurements, Calibration), C
     let nominal = config.nominal.load()?;
     let m = input::load_measurements(&config.measurements, &config.checks)?;
     let path = config.measurements.display().to_string();
-    let cal = calibrate(&nominal, &m, &config.options).map_err(|e| CliError::Solve { path, source: e })?;
+    let cal = calibrate(&nominal, &m, &config.options)
+        .map_err(|e| CliError::Solve { path, source: e })?;
     Ok((nominal, m, cal))
 }
 
@@ -89,7 +105,10 @@ fn origin_text(o: &Origin) -> String {
         }
         Origin::Nominal => "stage 3 from the nominal".to_string(),
         Origin::Image { of, mirror, radial } => {
-            let legs: Vec<String> = (0..6).filter(|j| radial[*j]).map(|j| (j + 1).to_string()).collect();
+            let legs: Vec<String> = (0..6)
+                .filter(|j| radial[*j])
+                .map(|j| (j + 1).to_string())
+                .collect();
             let mut parts = Vec::new();
             if *mirror {
                 parts.push("mirror z→−z".to_string());
@@ -115,11 +134,22 @@ fn std_json(s: &PointStd) -> Value {
 
 fn candidate_json(cal: &Calibration, i: usize, c: &Candidate, std: Option<PointStd>) -> Value {
     let ident = cal.model.identified_legs();
-    let base: Vec<Value> = (0..6).map(|j| if ident[j] { v3(&c.geometry.base[j]) } else { Value::Null }).collect();
+    let base: Vec<Value> = (0..6)
+        .map(|j| {
+            if ident[j] {
+                v3(&c.geometry.base[j])
+            } else {
+                Value::Null
+            }
+        })
+        .collect();
     let platform: Vec<Value> = c.geometry.platform.iter().map(v3).collect();
     let mut angles = serde_json::Map::new();
     for (pair, a) in cal.model.pairs().iter().zip(&c.angles) {
-        angles.insert(pair.label(), json!(a.iter().map(|x| x.to_degrees()).collect::<Vec<_>>()));
+        angles.insert(
+            pair.label(),
+            json!(a.iter().map(|x| x.to_degrees()).collect::<Vec<_>>()),
+        );
     }
     let mut v = json!({
         "rank": i + 1,
@@ -183,9 +213,19 @@ fn fmt_std(v: &Vector3<f64>) -> String {
 }
 
 /// The human report.
-pub fn write_report(config: &Config, m: &Measurements, cal: &Calibration, out: &mut dyn Write) -> std::io::Result<()> {
+pub fn write_report(
+    config: &Config,
+    m: &Measurements,
+    cal: &Calibration,
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
     let poses: usize = m.pairs.iter().map(|p| p.poses.len()).sum();
-    writeln!(out, "calibration of {} from {}", config.nominal, config.measurements.display())?;
+    writeln!(
+        out,
+        "calibration of {} from {}",
+        config.nominal,
+        config.measurements.display()
+    )?;
     writeln!(
         out,
         "{} clamped pairs, {} poses: {} length equations, {} unknowns ({} coordinates + {} angles)",
@@ -199,11 +239,24 @@ pub fn write_report(config: &Config, m: &Measurements, cal: &Calibration, out: &
     for s in &cal.stage1 {
         let [a, b] = s.pair.legs();
         let n = s.roots.iter().map(|r| r.multiplicity).sum::<usize>();
-        writeln!(out, "stage 1 pair ({a},{b}): {n} roots, {} real candidates", s.candidates().len())?;
+        writeln!(
+            out,
+            "stage 1 pair ({a},{b}): {n} roots, {} real candidates",
+            s.candidates().len()
+        )?;
     }
     if !cal.branches.is_empty() {
-        let deficient = cal.branches.iter().filter(|b| b.stage2.rank_deficient).count();
-        writeln!(out, "stage 2: {} branches ({} rank-deficient)", cal.branches.len(), deficient)?;
+        let deficient = cal
+            .branches
+            .iter()
+            .filter(|b| b.stage2.rank_deficient)
+            .count();
+        writeln!(
+            out,
+            "stage 2: {} branches ({} rank-deficient)",
+            cal.branches.len(),
+            deficient
+        )?;
     }
     for w in &cal.warnings {
         writeln!(out, "warning: {w}")?;
@@ -224,7 +277,11 @@ pub fn write_report(config: &Config, m: &Measurements, cal: &Calibration, out: &
         out,
         "σ = {:.3e} mm ({}, {} degrees of freedom)",
         cal.sigma,
-        if cal.sigma_estimated { "estimated from the residual" } else { "given" },
+        if cal.sigma_estimated {
+            "estimated from the residual"
+        } else {
+            "given"
+        },
         cal.dof
     )?;
     let best = cal.best();
@@ -237,28 +294,70 @@ pub fn write_report(config: &Config, m: &Measurements, cal: &Calibration, out: &
         best.distance_to_nominal,
         origin_text(&best.origin)
     )?;
-    writeln!(out, "home frame (origin b1, x towards b2, b3 in the xy-plane), mm:")?;
-    writeln!(out, "  {:<4} {:>12} {:>12} {:>12}   {:>9} {:>9} {:>9}", "", "x", "y", "z", "σx", "σy", "σz")?;
+    writeln!(
+        out,
+        "home frame (origin b1, x towards b2, b3 in the xy-plane), mm:"
+    )?;
+    writeln!(
+        out,
+        "  {:<4} {:>12} {:>12} {:>12}   {:>9} {:>9} {:>9}",
+        "", "x", "y", "z", "σx", "σy", "σz"
+    )?;
     for j in 0..6 {
         match (&std.base[j], cal.model.identified_legs()[j]) {
-            (Some(s), true) => writeln!(out, "  a{:<3} {}   {}", j + 1, fmt3(&best.geometry.base[j]), fmt_std(s))?,
-            _ => writeln!(out, "  a{:<3} not identified (leg {} never moves)", j + 1, j + 1)?,
+            (Some(s), true) => writeln!(
+                out,
+                "  a{:<3} {}   {}",
+                j + 1,
+                fmt3(&best.geometry.base[j]),
+                fmt_std(s)
+            )?,
+            _ => writeln!(
+                out,
+                "  a{:<3} not identified (leg {} never moves)",
+                j + 1,
+                j + 1
+            )?,
         }
     }
     for j in 0..6 {
-        writeln!(out, "  b{:<3} {}   {}", j + 1, fmt3(&best.geometry.platform[j]), fmt_std(&std.platform[j]))?;
+        writeln!(
+            out,
+            "  b{:<3} {}   {}",
+            j + 1,
+            fmt3(&best.geometry.platform[j]),
+            fmt_std(&std.platform[j])
+        )?;
     }
-    writeln!(out, "  rms σ: base {:.3e} mm, platform {:.3e} mm; Jacobian rank {}/{}", std.rms_base(), std.rms_platform(), std.rank, std.n_params)?;
+    writeln!(
+        out,
+        "  rms σ: base {:.3e} mm, platform {:.3e} mm; Jacobian rank {}/{}",
+        std.rms_base(),
+        std.rms_platform(),
+        std.rank,
+        std.n_params
+    )?;
     for (pair, a) in cal.model.pairs().iter().zip(&best.angles) {
-        let deg: Vec<String> = a.iter().map(|x| format!("{:+.4}", x.to_degrees())).collect();
+        let deg: Vec<String> = a
+            .iter()
+            .map(|x| format!("{:+.4}", x.to_degrees()))
+            .collect();
         writeln!(out, "  angles {} (deg): {}", pair.label(), deg.join(" "))?;
     }
     writeln!(out)?;
-    writeln!(out, "  {:>4}  {:>11}  {:>12}  origin", "rank", "rms (mm)", "to nominal")?;
+    writeln!(
+        out,
+        "  {:>4}  {:>11}  {:>12}  origin",
+        "rank", "rms (mm)", "to nominal"
+    )?;
     let mut shown = 0;
     for (i, c) in cal.candidates.iter().enumerate().skip(1) {
         // the best few ties, then the best few non-ties
-        let want = if c.ties_best { shown < config.show } else { shown < 2 * config.show };
+        let want = if c.ties_best {
+            shown < config.show
+        } else {
+            shown < 2 * config.show
+        };
         if !want {
             continue;
         }
@@ -270,19 +369,39 @@ pub fn write_report(config: &Config, m: &Measurements, cal: &Calibration, out: &
             c.rms,
             c.distance_to_nominal,
             origin_text(&c.origin),
-            if c.ties_best { "  (fits within the noise)" } else { "" }
+            if c.ties_best {
+                "  (fits within the noise)"
+            } else {
+                ""
+            }
         )?;
     }
     Ok(())
 }
 
 /// The best candidate as a robot file in the nominal's frames.
-pub fn robot_file(cal: &Calibration, nominal: &Geometry, best_user: &Geometry, m_path: &str) -> String {
+pub fn robot_file(
+    cal: &Calibration,
+    nominal: &Geometry,
+    best_user: &Geometry,
+    m_path: &str,
+) -> String {
     let lines = [
-        format!("calibrated by gough-calib {} from {}", env!("CARGO_PKG_VERSION"), m_path),
-        format!("rms length residual {:.3e} mm; distance to nominal {:.3} mm", cal.best().rms, cal.best().distance_to_nominal),
+        format!(
+            "calibrated by gough-calib {} from {}",
+            env!("CARGO_PKG_VERSION"),
+            m_path
+        ),
+        format!(
+            "rms length residual {:.3e} mm; distance to nominal {:.3} mm",
+            cal.best().rms,
+            cal.best().distance_to_nominal
+        ),
         "base[0] (a1) is NOT identified by pairs (1,k): it is kept from the nominal".to_string(),
-        format!("frames: base points a2..a6 aligned to nominal `{}`, platform points to its platform frame", nominal.name()),
+        format!(
+            "frames: base points a2..a6 aligned to nominal `{}`, platform points to its platform frame",
+            nominal.name()
+        ),
     ];
     let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
     let mut text = String::new();
@@ -298,19 +417,33 @@ pub fn run(args: &CalibrateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let config = Config::from_args(args)?;
     let (nominal, m, cal) = solve(&config)?;
     let name = format!("{}-calibrated", nominal.name());
-    let best_user = to_user_frames(&cal.best().geometry, &nominal, &name)
-        .map_err(|e| CliError::NoSolution { reason: format!("the best candidate cannot be expressed in the nominal's frames: {e}") })?;
+    let best_user = to_user_frames(&cal.best().geometry, &nominal, &name).map_err(|e| {
+        CliError::NoSolution {
+            reason: format!("the best candidate cannot be expressed in the nominal's frames: {e}"),
+        }
+    })?;
     if let Some(o) = &config.output {
-        let text = robot_file(&cal, &nominal, &best_user, &config.measurements.display().to_string());
+        let text = robot_file(
+            &cal,
+            &nominal,
+            &best_user,
+            &config.measurements.display().to_string(),
+        );
         output::write_atomic(o, text.as_bytes())?;
     }
     if config.json {
-        let text = serde_json::to_string_pretty(&to_json(&cal, &best_user)).map_err(|e| CliError::Usage(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&to_json(&cal, &best_user))
+            .map_err(|e| CliError::Usage(e.to_string()))?;
         writeln!(out, "{text}").map_err(CliError::Stdout)?;
     } else {
         write_report(&config, &m, &cal, out).map_err(CliError::Stdout)?;
         if let Some(o) = &config.output {
-            writeln!(out, "\nwrote {} (best candidate in the nominal's frames)", o.display()).map_err(CliError::Stdout)?;
+            writeln!(
+                out,
+                "\nwrote {} (best candidate in the nominal's frames)",
+                o.display()
+            )
+            .map_err(CliError::Stdout)?;
         }
     }
     Ok(())

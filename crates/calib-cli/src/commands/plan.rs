@@ -46,7 +46,11 @@ pub fn to_json(p: &Plan, noise: f64) -> Value {
 }
 
 fn write_report(nominal: &str, p: &Plan, noise: f64, out: &mut dyn Write) -> std::io::Result<()> {
-    writeln!(out, "experiment plan for {nominal} at {noise} mm uniform length noise (σ = {:.3e} mm)", p.sigma)?;
+    writeln!(
+        out,
+        "experiment plan for {nominal} at {noise} mm uniform length noise (σ = {:.3e} mm)",
+        p.sigma
+    )?;
     for pp in &p.pairs {
         let [a, b] = pp.pair.legs();
         let lim = |l: Option<usize>| l.map_or("none".to_string(), |l| format!("leg {}", l + 1));
@@ -58,10 +62,24 @@ fn write_report(nominal: &str, p: &Plan, noise: f64, out: &mut dyn Write) -> std
             lim(pp.reachable.lo_leg),
             lim(pp.reachable.hi_leg)
         )?;
-        let ang: Vec<String> = pp.angles.iter().map(|t| format!("{:+.2}°", t.to_degrees())).collect();
+        let ang: Vec<String> = pp
+            .angles
+            .iter()
+            .map(|t| format!("{:+.2}°", t.to_degrees()))
+            .collect();
         let len: Vec<String> = pp.lengths.iter().map(|l| format!("{l:.4}")).collect();
         writeln!(out, "  poses {}", ang.join("  "))?;
-        writeln!(out, "  drive leg {} to {} mm{}", pp.driven + 1, len.join(", "), if pp.monotonic { "" } else { " (not monotonic!)" })?;
+        writeln!(
+            out,
+            "  drive leg {} to {} mm{}",
+            pp.driven + 1,
+            len.join(", "),
+            if pp.monotonic {
+                ""
+            } else {
+                " (not monotonic!)"
+            }
+        )?;
     }
     writeln!(
         out,
@@ -82,12 +100,27 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
         output::ensure_not_input(o, &input::input_files(&[&nominal_spec], &[]))?;
     }
     if !(args.noise.is_finite() && args.noise > 0.0) {
-        return Err(CliError::Usage(format!("--noise must be a positive number of mm, got {}", args.noise)));
+        return Err(CliError::Usage(format!(
+            "--noise must be a positive number of mm, got {}",
+            args.noise
+        )));
     }
     let stroke = match &args.stroke {
         None => None,
-        Some(v) if v.len() == 2 && v[0].is_finite() && v[1].is_finite() && 0.0 <= v[0] && v[0] < v[1] => Some([v[0], v[1]]),
-        Some(v) => return Err(CliError::Usage(format!("--stroke needs MIN,MAX with 0 <= MIN < MAX, got {v:?}"))),
+        Some(v)
+            if v.len() == 2
+                && v[0].is_finite()
+                && v[1].is_finite()
+                && 0.0 <= v[0]
+                && v[0] < v[1] =>
+        {
+            Some([v[0], v[1]])
+        }
+        Some(v) => {
+            return Err(CliError::Usage(format!(
+                "--stroke needs MIN,MAX with 0 <= MIN < MAX, got {v:?}"
+            )));
+        }
     };
     let mut opts = PlanOptions {
         noise_amplitude: args.noise,
@@ -97,14 +130,29 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
         ..Default::default()
     };
     if let Some(pairs) = &args.pairs {
-        opts.pairs = pairs.iter().map(|s| parse_pair(s)).collect::<Result<_, _>>()?;
+        opts.pairs = pairs
+            .iter()
+            .map(|s| parse_pair(s))
+            .collect::<Result<_, _>>()?;
     }
     let nominal = nominal_spec.load()?;
-    let p = plan(&nominal, &opts).map_err(|e| CliError::Solve { path: args.nominal.clone(), source: e })?;
+    let p = plan(&nominal, &opts).map_err(|e| CliError::Solve {
+        path: args.nominal.clone(),
+        source: e,
+    })?;
     if let Some(o) = &args.output {
-        let proto = p.protocol(Noise::Uniform { amplitude: args.noise }, 1);
+        let proto = p.protocol(
+            Noise::Uniform {
+                amplitude: args.noise,
+            },
+            1,
+        );
         let header = [
-            format!("experiment plan by gough-calib {} for {}", env!("CARGO_PKG_VERSION"), args.nominal),
+            format!(
+                "experiment plan by gough-calib {} for {}",
+                env!("CARGO_PKG_VERSION"),
+                args.nominal
+            ),
             format!(
                 "predicted RMS σ: base {:.3e} mm, platform {:.3e} mm at {} mm uniform noise",
                 p.predicted.rms_base(),
@@ -116,12 +164,18 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
         output::write_atomic(o, write_protocol(&proto, &refs).as_bytes())?;
     }
     if args.json {
-        let text = serde_json::to_string_pretty(&to_json(&p, args.noise)).map_err(|e| CliError::Usage(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&to_json(&p, args.noise))
+            .map_err(|e| CliError::Usage(e.to_string()))?;
         writeln!(out, "{text}").map_err(CliError::Stdout)
     } else {
         write_report(&args.nominal, &p, args.noise, out).map_err(CliError::Stdout)?;
         if let Some(o) = &args.output {
-            writeln!(out, "wrote {} (a protocol for `gough-calib simulate`)", o.display()).map_err(CliError::Stdout)?;
+            writeln!(
+                out,
+                "wrote {} (a protocol for `gough-calib simulate`)",
+                o.display()
+            )
+            .map_err(CliError::Stdout)?;
         }
         Ok(())
     }

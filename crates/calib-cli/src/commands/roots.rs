@@ -25,8 +25,12 @@ pub struct PairRoots {
 pub fn all_pairs(m: &Measurements, path: &str) -> Result<Vec<PairRoots>, CliError> {
     let mut out = Vec::new();
     for pm in &m.pairs {
-        let stage1 = stage1_bezoutian(&m.home, pm, &Stage1Options::default())
-            .map_err(|e| CliError::Solve { path: path.to_string(), source: e })?;
+        let stage1 = stage1_bezoutian(&m.home, pm, &Stage1Options::default()).map_err(|e| {
+            CliError::Solve {
+                path: path.to_string(),
+                source: e,
+            }
+        })?;
         let closed_form_agreement = stage1_linear(&m.home, pm).ok().and_then(|lin| {
             stage1
                 .candidates()
@@ -44,7 +48,10 @@ pub fn all_pairs(m: &Measurements, path: &str) -> Result<Vec<PairRoots>, CliErro
                 })
                 .reduce(f64::max)
         });
-        out.push(PairRoots { stage1, closed_form_agreement });
+        out.push(PairRoots {
+            stage1,
+            closed_form_agreement,
+        });
     }
     Ok(out)
 }
@@ -58,7 +65,11 @@ fn kind_name(k: RootKind) -> &'static str {
 }
 
 fn spurious_reason(t: num_complex::Complex64) -> &'static str {
-    if t.norm() < 1e-3 { "home pose (t = 0)" } else { "cyclic point (t = ±i)" }
+    if t.norm() < 1e-3 {
+        "home pose (t = 0)"
+    } else {
+        "cyclic point (t = ±i)"
+    }
 }
 
 /// The JSON of `roots --json` (formats.md): every root listed as many times as its multiplicity.
@@ -76,7 +87,12 @@ pub fn to_json(pairs: &[PairRoots]) -> Value {
                         "cluster_size": r.multiplicity,
                     });
                     if let Some(sol) = &r.solution {
-                        v["angles_deg"] = json!(sol.angles.iter().map(|a| a.to_degrees()).collect::<Vec<_>>());
+                        v["angles_deg"] = json!(
+                            sol.angles
+                                .iter()
+                                .map(|a| a.to_degrees())
+                                .collect::<Vec<_>>()
+                        );
                         v["residual"] = json!(sol.residual);
                         v["x"] = json!(sol.x);
                         v["y"] = json!(sol.y);
@@ -106,9 +122,22 @@ pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<
         let s = &p.stage1;
         let [a, b] = s.pair.legs();
         let free: Vec<String> = s.free.iter().map(|j| (j + 1).to_string()).collect();
-        let sv: Vec<String> = s.singular_values.iter().map(|v| format!("{v:.3e}")).collect();
-        writeln!(out, "pair ({a},{b}): free legs {}, {} poses", free.join(" "), s.d.nrows())?;
-        writeln!(out, "  singular values of D: {} (rank 2 expected)", sv.join(" "))?;
+        let sv: Vec<String> = s
+            .singular_values
+            .iter()
+            .map(|v| format!("{v:.3e}"))
+            .collect();
+        writeln!(
+            out,
+            "pair ({a},{b}): free legs {}, {} poses",
+            free.join(" "),
+            s.d.nrows()
+        )?;
+        writeln!(
+            out,
+            "  singular values of D: {} (rank 2 expected)",
+            sv.join(" ")
+        )?;
         writeln!(
             out,
             "  elimination in t1 = tan(θ1/2), pivot poses 1 and {}; degree-{} polynomial, {} roots with multiplicity",
@@ -116,7 +145,11 @@ pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<
             s.polynomial.len().saturating_sub(1),
             s.roots.iter().map(|r| r.multiplicity).sum::<usize>()
         )?;
-        writeln!(out, "  {:<28} {:>4}  {:<10} {}", "t1", "mult", "kind", "angles (deg) / residual (mm²)")?;
+        writeln!(
+            out,
+            "  {:<28} {:>4}  {:<10} {}",
+            "t1", "mult", "kind", "angles (deg) / residual (mm²)"
+        )?;
         for r in &s.roots {
             let t = if r.t1.im == 0.0 {
                 format!("{:+.10}", r.t1.re)
@@ -125,13 +158,24 @@ pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<
             };
             let detail = match (&r.solution, r.kind) {
                 (Some(sol), _) => {
-                    let a: Vec<String> = sol.angles.iter().map(|x| format!("{:+.6}", x.to_degrees())).collect();
+                    let a: Vec<String> = sol
+                        .angles
+                        .iter()
+                        .map(|x| format!("{:+.6}", x.to_degrees()))
+                        .collect();
                     format!("{}   residual {:.2e}", a.join(" "), sol.residual)
                 }
                 (None, RootKind::Spurious) => spurious_reason(r.t1).to_string(),
                 (None, _) => "no real angles".to_string(),
             };
-            writeln!(out, "  {:<28} {:>4}  {:<10} {}", t, r.multiplicity, kind_name(r.kind), detail)?;
+            writeln!(
+                out,
+                "  {:<28} {:>4}  {:<10} {}",
+                t,
+                r.multiplicity,
+                kind_name(r.kind),
+                detail
+            )?;
         }
         match p.closed_form_agreement {
             Some(d) => writeln!(out, "  closed-form route agrees to {d:.1e} rad")?,
@@ -145,12 +189,16 @@ pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<
 /// Runs `roots`.
 pub fn run(args: &RootsArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let path: PathBuf = args.measurements.clone();
-    let checks = MeasurementChecks { clamp_tolerance: args.clamp_tolerance, ..Default::default() };
+    let checks = MeasurementChecks {
+        clamp_tolerance: args.clamp_tolerance,
+        ..Default::default()
+    };
     let m = input::load_measurements(&path, &checks)?;
     let shown = path.display().to_string();
     let pairs = all_pairs(&m, &shown)?;
     if args.json {
-        let text = serde_json::to_string_pretty(&to_json(&pairs)).map_err(|e| CliError::Usage(e.to_string()))?;
+        let text = serde_json::to_string_pretty(&to_json(&pairs))
+            .map_err(|e| CliError::Usage(e.to_string()))?;
         writeln!(out, "{text}").map_err(CliError::Stdout)
     } else {
         write_table(&pairs, out).map_err(CliError::Stdout)
