@@ -2,3 +2,4 @@
 
 mod model;
 mod solver;
+mod fuzz;

@@ -661,13 +661,21 @@ fn every_bad_input_in_the_corpus_fails_cleanly_with_its_message() {
                 ])
             }
             "measurements" => {
-                // no command reads measurement files yet: check the parser's message directly
-                let err =
-                    platform_model::parse_measurements(&String::from_utf8(before.clone()).unwrap())
-                        .expect_err(name)
-                        .to_string();
-                assert!(err.contains(&entry.fragment), "{name}: {err}");
-                continue;
+                let nominal = entry
+                    .robot
+                    .as_ref()
+                    .map_or("builtin:nategh-agheli-2009".to_string(), |r| {
+                        data.join(r).to_str().unwrap().to_string()
+                    });
+                gough_calib(&[
+                    "calibrate",
+                    "--nominal",
+                    &nominal,
+                    "--measurements",
+                    s(&path),
+                    "-o",
+                    s(&out),
+                ])
             }
             other => panic!("{name}: unknown kind {other}"),
         };
@@ -685,7 +693,7 @@ fn every_bad_input_in_the_corpus_fails_cleanly_with_its_message() {
         assert!(!out.exists(), "{name}: output written on failure");
         assert_eq!(fs::read(&path).unwrap(), before, "{name}: input modified");
     }
-    assert!(ran >= 40, "only {ran} corpus entries ran");
+    assert!(ran >= 60, "only {ran} corpus entries ran");
 }
 
 #[test]

@@ -1015,6 +1015,7 @@ fn fmt_list(v: &[f64]) -> String {
 /// let back = platform_model::parse_protocol(&platform_model::write_protocol(&p, &["x"])).unwrap();
 /// assert_eq!(back.seed, 3);
 /// assert_eq!(back.pairs[0].pair, p.pairs[0].pair);
+/// assert_eq!(back, p); // bit-identical, angles included
 /// ```
 pub fn write_protocol(p: &Protocol, comment: &[&str]) -> String {
     let mut s = String::new();
@@ -1058,4 +1059,50 @@ pub fn write_protocol(p: &Protocol, comment: &[&str]) -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degrees_for_inverts_to_radians_and_keeps_typed_values() {
+        // every typed value of a tenth or a hundredth of a degree comes back as typed
+        for tenths in -18000..=18000 {
+            let d = f64::from(tenths) / 100.0;
+            let r = d.to_radians();
+            assert_eq!(degrees_for(r), d, "{d}");
+        }
+        // and a value found for an arbitrary angle maps back to it exactly when possible
+        let mut exact = 0;
+        for i in 1..20000 {
+            let r = -3.1 + 6.2 * f64::from(i) / 20000.0 + 1e-9;
+            let d = degrees_for(r);
+            let back = d.to_radians();
+            assert!((back.to_bits() as i64 - r.to_bits() as i64).abs() <= 1, "{r:?} -> {d:?} -> {back:?}");
+            exact += usize::from(back == r);
+        }
+        assert!(exact > 17000, "only {exact} exact");
+    }
+
+    #[test]
+    fn plain_to_degrees_would_lose_an_ulp() {
+        // the reason for degrees_for: the naive conversion does not round-trip
+        let r = (-6f64).to_radians();
+        assert_ne!(r.to_degrees().to_radians(), r);
+        assert_eq!(degrees_for(r), -6.0);
+    }
+
+    #[test]
+    fn unknown_keys_walk_nested_tables_and_arrays_of_tables() {
+        let text = "seed = 1\nextra = 2\n[noise]\nkind = \"none\"\nknd = 1\n[[pair]]\nclamped = [1, 2]\n[[pair]]\nclamped = [1, 3]\nangels = [1]\n";
+        assert_eq!(
+            unknown_keys(text, PROTOCOL_KEYS).unwrap(),
+            [
+                "unknown key `extra` ignored (known: noise, seed, pair)",
+                "unknown key `noise.knd` ignored (known: kind, amplitude, sigma)",
+                "unknown key `pair[1].angels` ignored (known: clamped, angles, driven, lengths)",
+            ]
+        );
+    }
 }

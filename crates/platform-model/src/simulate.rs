@@ -59,6 +59,13 @@ impl NoiseSource {
     }
 }
 
+/// An angle (radians) in degrees for messages: six decimals, or three significant digits when
+/// that would show only zeros.
+fn fmt_degrees(theta: f64) -> String {
+    let d = theta.to_degrees();
+    if d != 0.0 && d.abs() < 1e-3 { format!("{d:.3e}°") } else { format!("{d:.6}°") }
+}
+
 /// The angles (radians) of one pair's poses, resolving driven-leg lengths in closed form.
 ///
 /// An unreachable length gives [`ModelError::Unreachable`]; [`simulate`] also says which length.
@@ -147,12 +154,12 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
         // what a pose is, in messages: "angle θ°" or "length ℓ mm of leg d (angle θ°)"
         let what = |i: usize| match (&pp.motion, driven) {
             (Motion::Driven { lengths, .. }, Some(leg)) => format!(
-                "length {} mm of leg {} gives the angle {:.6}°",
+                "length {} mm of leg {} gives the angle {}",
                 lengths[i],
                 leg + 1,
-                angles[i].to_degrees()
+                fmt_degrees(angles[i])
             ),
-            _ => format!("angle {:.6}°", angles[i].to_degrees()),
+            _ => format!("angle {}", fmt_degrees(angles[i])),
         };
         let degrees: Vec<f64> = angles.iter().map(|t| t.to_degrees()).collect();
         let mut poses = Vec::with_capacity(angles.len());
