@@ -51,7 +51,7 @@ pub struct PlanArgs {
     #[arg(long, value_name = "MM", default_value_t = 0.001)]
     pub noise: f64,
     /// Leg stroke `MIN,MAX` (mm); default: the nominal's `[limits]`.
-    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
     pub stroke: Option<Vec<f64>>,
     /// Without a stroke, keep angles within ±this (degrees).
     #[arg(long, value_name = "DEG", default_value_t = 60.0)]
