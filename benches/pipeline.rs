@@ -210,13 +210,13 @@ fn profile(fx: &Fixture) {
             m.pairs
                 .iter()
                 .map(|pm| stage1_bezoutian(&m.home, pm, &opts.stage1).unwrap())
-                .count()
+                .collect::<Vec<_>>()
         });
         let t1l = time(REPS, || {
             m.pairs
                 .iter()
                 .map(|pm| stage1_linear(&m.home, pm).unwrap())
-                .count()
+                .collect::<Vec<_>>()
         });
         eprintln!(
             "   stage 1, all 4 pairs: bezoutian {t1:?}, closed form (cross-check, also run by calibrate) {t1l:?}"

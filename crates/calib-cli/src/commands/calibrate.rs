@@ -97,7 +97,7 @@ fn v3(v: &Vector3<f64>) -> Value {
     json!([v.x, v.y, v.z])
 }
 
-fn origin_text(o: &Origin) -> String {
+fn origin_text(cal: &Calibration, o: &Origin) -> String {
     match o {
         Origin::Branch(c) => {
             let signs: Vec<String> = c.iter().map(|i| i.to_string()).collect();
@@ -116,7 +116,8 @@ fn origin_text(o: &Origin) -> String {
             if !legs.is_empty() {
                 parts.push(format!("radial dual of legs {}", legs.join(",")));
             }
-            format!("{} of solution {}", parts.join(" + "), of + 1)
+            let rank = cal.solutions.get(*of).map_or(*of, |r| *r) + 1;
+            format!("{} of the solution at rank {rank}", parts.join(" + "))
         }
     }
 }
@@ -158,7 +159,7 @@ fn candidate_json(cal: &Calibration, i: usize, c: &Candidate, std: Option<PointS
         "distance_to_nominal_mm": c.distance_to_nominal,
         "max_point_distance_to_nominal_mm": c.max_point_distance,
         "ties_best": c.ties_best,
-        "origin": origin_text(&c.origin),
+        "origin": origin_text(cal, &c.origin),
         "termination": format!("{:?}", c.termination),
         "home_frame": {"base": base, "platform": platform},
         "angles_deg": angles,
@@ -292,7 +293,7 @@ pub fn write_report(
         "best candidate: rms residual {:.3e} mm, distance to nominal {:.3} mm ({})",
         best.rms,
         best.distance_to_nominal,
-        origin_text(&best.origin)
+        origin_text(cal, &best.origin)
     )?;
     writeln!(
         out,
@@ -345,36 +346,34 @@ pub fn write_report(
         writeln!(out, "  angles {} (deg): {}", pair.label(), deg.join(" "))?;
     }
     writeln!(out)?;
-    writeln!(
-        out,
-        "  {:>4}  {:>11}  {:>12}  origin",
-        "rank", "rms (mm)", "to nominal"
-    )?;
-    let mut shown = 0;
-    for (i, c) in cal.candidates.iter().enumerate().skip(1) {
-        // the best few ties, then the best few non-ties
-        let want = if c.ties_best {
-            shown < config.show
-        } else {
-            shown < 2 * config.show
-        };
-        if !want {
-            continue;
-        }
-        shown += 1;
+    writeln!(out, "distinct solutions (each with up to 63 exact images: the mirror z→−z and the radial duals):")?;
+    writeln!(out, "  {:>4}  {:>11}  {:>12}  {:<7}  origin", "rank", "rms (mm)", "to nominal", "fits")?;
+    let mut solutions = cal.solutions.clone();
+    solutions.sort_unstable();
+    for &i in solutions.iter().take(2 * config.show.max(1)) {
+        let c = &cal.candidates[i];
         writeln!(
             out,
-            "  {:>4}  {:>11.3e}  {:>9.1} mm  {}{}",
+            "  {:>4}  {:>11.3e}  {:>9.1} mm  {:<7}  {}",
             i + 1,
             c.rms,
             c.distance_to_nominal,
-            origin_text(&c.origin),
-            if c.ties_best {
-                "  (fits within the noise)"
-            } else {
-                ""
-            }
+            if c.ties_best { "exact" } else { "no" },
+            origin_text(cal, &c.origin)
         )?;
+    }
+    let images: Vec<(usize, &Candidate)> = cal
+        .candidates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.ties_best && matches!(c.origin, Origin::Image { .. }))
+        .take(config.show)
+        .collect();
+    if !images.is_empty() {
+        writeln!(out, "nearest exact images:")?;
+        for (i, c) in images {
+            writeln!(out, "  {:>4}  {:>11.3e}  {:>9.1} mm  {}", i + 1, c.rms, c.distance_to_nominal, origin_text(cal, &c.origin))?;
+        }
     }
     Ok(())
 }
