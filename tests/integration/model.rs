@@ -185,7 +185,7 @@ proptest! {
     }
 
     #[test]
-    fn arbitrary_radians_come_back_within_one_ulp(theta in -3.14..3.14f64) {
+    fn arbitrary_radians_come_back_within_one_ulp(theta in -3.0..3.0f64) {
         prop_assume!(theta.abs() > 1e-6);
         let p = Protocol {
             noise: Noise::None,

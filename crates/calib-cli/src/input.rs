@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use platform_model::{
-    Geometry, MeasurementChecks, Measurements, ModelError, Protocol, parse_measurements_with,
-    parse_protocol,
+    Geometry, MeasurementChecks, Measurements, ModelError, Protocol,
+    parse_measurements_with_warnings, parse_protocol_with_warnings, parse_robot_with_warnings,
 };
 
 use crate::error::CliError;
@@ -27,9 +27,17 @@ impl RobotSpec {
         }
     }
 
-    /// Loads and validates the robot.
+    /// Loads and validates the robot (unknown keys of a file are reported on stderr).
     pub fn load(&self) -> Result<Geometry, CliError> {
-        platform_model::load_robot(&self.0).map_err(|e| CliError::input(&self.0, e))
+        match self.path() {
+            None => platform_model::load_robot(&self.0).map_err(|e| CliError::input(&self.0, e)),
+            Some(p) => {
+                let (g, warnings) =
+                    parse_robot_with_warnings(&read_text(p)?).map_err(|e| CliError::input(&self.0, e))?;
+                warn(&self.0, &warnings);
+                Ok(g)
+            }
+        }
     }
 }
 
@@ -53,9 +61,20 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
     })
 }
 
+/// Prints warnings about an input file on stderr (the one place the tool writes there besides
+/// its error message: warnings must not mix with a report or JSON on stdout).
+fn warn(file: &str, warnings: &[String]) {
+    for w in warnings {
+        eprintln!("gough-calib: warning: {file}: {w}");
+    }
+}
+
 /// Reads and validates a protocol file.
 pub fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
-    parse_protocol(&read_text(path)?).map_err(|e| CliError::input(path.display().to_string(), e))
+    let shown = path.display().to_string();
+    let (p, warnings) = parse_protocol_with_warnings(&read_text(path)?).map_err(|e| CliError::input(&shown, e))?;
+    warn(&shown, &warnings);
+    Ok(p)
 }
 
 /// Reads and validates a measurement file.
@@ -63,8 +82,11 @@ pub fn load_measurements(
     path: &Path,
     checks: &MeasurementChecks,
 ) -> Result<Measurements, CliError> {
-    parse_measurements_with(&read_text(path)?, checks)
-        .map_err(|e| CliError::input(path.display().to_string(), e))
+    let shown = path.display().to_string();
+    let (m, warnings) =
+        parse_measurements_with_warnings(&read_text(path)?, checks).map_err(|e| CliError::input(&shown, e))?;
+    warn(&shown, &warnings);
+    Ok(m)
 }
 
 /// The input files among `robots` and `paths`, for [`crate::output::ensure_not_input`].

@@ -27,7 +27,17 @@ fn study_writes_every_trial_and_a_plot() {
     let (csv, svg) = (dir.path().join("x.csv"), dir.path().join("x.svg"));
     let o = study(
         dir.path(),
-        &["--noise", "0.001,0.01", "--trials", "4", "--csv", s(&csv), "--svg", s(&svg), "--quiet"],
+        &[
+            "--noise",
+            "0.001,0.01",
+            "--trials",
+            "4",
+            "--csv",
+            s(&csv),
+            "--svg",
+            s(&svg),
+            "--quiet",
+        ],
     );
     assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
@@ -38,7 +48,9 @@ fn study_writes_every_trial_and_a_plot() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("noise_amplitude_mm,sigma_mm,seed,rms_base_error_mm,rms_platform_error_mm,max_error_mm,rms_residual_mm,ties,failure")
+        Some(
+            "noise_amplitude_mm,sigma_mm,seed,rms_base_error_mm,rms_platform_error_mm,max_error_mm,rms_residual_mm,ties,failure"
+        )
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 8, "{text}");
@@ -54,13 +66,24 @@ fn study_writes_every_trial_and_a_plot() {
         mean[usize::from(a > 0.005)] += errors[0] / 4.0;
     }
     let seeds: Vec<&str> = rows.iter().map(|r| r[2]).collect();
-    assert_eq!(seeds, ["1", "2", "3", "4", "1", "2", "3", "4"], "same seeds at every level");
+    assert_eq!(
+        seeds,
+        ["1", "2", "3", "4", "1", "2", "3", "4"],
+        "same seeds at every level"
+    );
     assert!(mean[1] > 3.0 * mean[0], "errors grow with noise: {mean:?}");
 
     let plot = fs::read_to_string(&svg).unwrap();
-    assert!(plot.trim_start().starts_with("<svg"), "{}", &plot[..plot.len().min(200)]);
+    assert!(
+        plot.trim_start().starts_with("<svg"),
+        "{}",
+        &plot[..plot.len().min(200)]
+    );
     assert!(plot.trim_end().ends_with("</svg>"));
-    assert!(plot.contains("<polyline") || plot.contains("<path"), "no lines drawn");
+    assert!(
+        plot.contains("<polyline") || plot.contains("<path"),
+        "no lines drawn"
+    );
     assert!(plot.contains("<circle"), "no points drawn");
     assert!(plot.contains("Cramér–Rao"), "no legend");
 }
@@ -69,14 +92,25 @@ fn study_writes_every_trial_and_a_plot() {
 fn invalid_noise_is_a_usage_error_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     for noise in ["--noise=-1", "--noise=0.001,0", "--noise=inf"] {
-        let o = study(dir.path(), &[noise, "--trials", "2", "--csv", "x.csv", "--svg", "x.svg"]);
+        let o = study(
+            dir.path(),
+            &[noise, "--trials", "2", "--csv", "x.csv", "--svg", "x.svg"],
+        );
         assert_eq!(o.status.code(), Some(2), "{noise}: {}", stderr(&o));
-        assert!(stderr(&o).starts_with("gough-calib: --noise"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).starts_with("gough-calib: --noise"),
+            "{}",
+            stderr(&o)
+        );
         assert!(!stderr(&o).contains("panicked"));
     }
     let o = study(dir.path(), &["--trials", "0"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0, "files were written");
+    assert_eq!(
+        fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "files were written"
+    );
 }
 
 #[test]
@@ -89,10 +123,29 @@ fn output_onto_the_protocol_is_refused() {
     }
     fs::write(&protocol, &text).unwrap();
     for flag in ["--csv", "--svg"] {
-        let o = study(dir.path(), &["--protocol", s(&protocol), "--trials", "1", flag, "./protocol.toml", "--quiet"]);
+        let o = study(
+            dir.path(),
+            &[
+                "--protocol",
+                s(&protocol),
+                "--trials",
+                "1",
+                flag,
+                "./protocol.toml",
+                "--quiet",
+            ],
+        );
         assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-        assert!(stderr(&o).contains("would overwrite input"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("would overwrite input"),
+            "{}",
+            stderr(&o)
+        );
         assert_eq!(fs::read_to_string(&protocol).unwrap(), text);
     }
-    assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1, "files were written");
+    assert_eq!(
+        fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "files were written"
+    );
 }

@@ -1079,7 +1079,10 @@ mod tests {
             let r = -3.1 + 6.2 * f64::from(i) / 20000.0 + 1e-9;
             let d = degrees_for(r);
             let back = d.to_radians();
-            assert!((back.to_bits() as i64 - r.to_bits() as i64).abs() <= 1, "{r:?} -> {d:?} -> {back:?}");
+            assert!(
+                (back.to_bits() as i64 - r.to_bits() as i64).abs() <= 1,
+                "{r:?} -> {d:?} -> {back:?}"
+            );
             exact += usize::from(back == r);
         }
         assert!(exact > 17000, "only {exact} exact");

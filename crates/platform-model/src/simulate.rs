@@ -63,7 +63,11 @@ impl NoiseSource {
 /// that would show only zeros.
 fn fmt_degrees(theta: f64) -> String {
     let d = theta.to_degrees();
-    if d != 0.0 && d.abs() < 1e-3 { format!("{d:.3e}°") } else { format!("{d:.6}°") }
+    if d != 0.0 && d.abs() < 1e-3 {
+        format!("{d:.3e}°")
+    } else {
+        format!("{d:.6}°")
+    }
 }
 
 /// The angles (radians) of one pair's poses, resolving driven-leg lengths in closed form.

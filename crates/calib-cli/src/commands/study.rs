@@ -71,6 +71,13 @@ impl Config {
         if args.trials == 0 {
             return usage("--trials must be at least 1".into());
         }
+        if usize::try_from(args.trials)
+            .ok()
+            .and_then(|t| t.checked_mul(noise.len()))
+            .is_none()
+        {
+            return usage(format!("--trials {} is too many", args.trials));
+        }
         if args.seed.checked_add(args.trials - 1).is_none() {
             return usage(format!(
                 "--seed {} + --trials {} overflows a 64-bit seed",
@@ -297,6 +304,8 @@ pub fn svg(levels: &[Level]) -> Result<String, String> {
 
         let base = RGBColor(31, 119, 180);
         let platform = RGBColor(214, 39, 40);
+        // the bounds in darker shades, drawn over the Monte-Carlo lines they often cover
+        let (base_dark, platform_dark) = (RGBColor(8, 48, 107), RGBColor(103, 0, 13));
         let points = levels.iter().flat_map(|l| {
             l.outcomes
                 .iter()
@@ -326,22 +335,26 @@ pub fn svg(levels: &[Level]) -> Result<String, String> {
             }),
         ] {
             chart
-                .draw_series(LineSeries::new(finite(f), colour.stroke_width(2)).point_size(4))
+                .draw_series(
+                    LineSeries::new(finite(f), colour.mix(0.6).stroke_width(3)).point_size(4),
+                )
                 .map_err(|e| e.to_string())?
                 .label(name)
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.mix(0.6).stroke_width(3))
                 });
         }
         for (name, colour, f) in [
             (
                 "Cramér–Rao bound, base",
-                base,
+                base_dark,
                 (|l: &Level| l.crb.0) as fn(&Level) -> f64,
             ),
-            ("Cramér–Rao bound, platform", platform, |l: &Level| {
-                l.crb.1
-            }),
+            (
+                "Cramér–Rao bound, platform",
+                platform_dark,
+                |l: &Level| l.crb.1,
+            ),
         ] {
             chart
                 .draw_series(DashedLineSeries::new(
@@ -438,12 +451,13 @@ pub fn run(args: &StudyArgs, out: &mut dyn Write) -> Result<(), CliError> {
             ),
         )?;
     }
+    let threads = config.threads.unwrap_or_else(rayon::current_num_threads);
     w(
         out,
         format!(
-            "{total} trials in {elapsed:.2} s: {:.1} trials per second on {} threads",
+            "{total} trials in {elapsed:.2} s: {:.1} trials per second on {threads} thread{}",
             total as f64 / elapsed.max(1e-9),
-            config.threads.unwrap_or_else(rayon::current_num_threads)
+            if threads == 1 { "" } else { "s" }
         ),
     )?;
     w(
