@@ -8,7 +8,9 @@ use crate::error::SolveError;
 use crate::model::LengthModel;
 use crate::stage1::{PairStage1, Stage1Options, stage1_bezoutian, stage1_linear};
 use crate::stage2::{PairInvariants, Stage2Result, stage2};
-use crate::stage3::{PointStd, Refinement, Stage3Options, Termination, covariance_std, refine};
+use crate::stage3::{
+    PointStd, Refinement, Stage3Options, Termination, covariance_std, geometry_variance, refine,
+};
 
 /// Options of the calibration.
 #[derive(Debug, Clone)]
@@ -34,6 +36,10 @@ pub struct CalibrationOptions {
     pub symmetric_images: bool,
     /// Refined solutions closer than this (mm, largest point distance) are one candidate. Default 1e-3.
     pub dedup_mm: f64,
+    /// A best candidate whose predicted RMS standard deviation over the identified points exceeds
+    /// this (mm) is not a usable calibration (typically: pose angles too small, method.md §2).
+    /// Default 10 mm: worse than the design tolerances of any hexapod.
+    pub max_std_mm: f64,
 }
 
 impl Default for CalibrationOptions {
@@ -47,6 +53,7 @@ impl Default for CalibrationOptions {
             max_rms_mm: 0.1,
             symmetric_images: true,
             dedup_mm: 1e-3,
+            max_std_mm: 10.0,
         }
     }
 }
@@ -617,6 +624,16 @@ pub fn calibrate(
             reason += &format!(" ({})", warnings.join("; "));
         }
         return Err(SolveError::NoSolution { reason });
+    }
+    let points = identified.iter().filter(|x| **x).count() + 5;
+    let predicted = sigma * (geometry_variance(&model, &sorted[0].params) / points as f64).sqrt();
+    if !(predicted <= opts.max_std_mm) {
+        return Err(SolveError::NoSolution {
+            reason: format!(
+                "the data do not determine the robot usefully: the predicted RMS error of the attachment points is {predicted:.3} mm (limit {} mm) at σ = {sigma:.2e} mm; the pose angles are probably too small (the error grows roughly like 1/θ⁴): spread the poses wider (see `gough-calib plan`)",
+                opts.max_std_mm
+            ),
+        });
     }
     Ok(Calibration {
         nominal: nominal_h,

@@ -8,7 +8,6 @@
 //! driven leg is the free leg whose length changes fastest, and monotonically, over the chosen
 //! angles, so that each commanded length means one pose.
 
-use nalgebra::{DMatrix, DVector};
 use platform_model::{
     AngleInterval, ClampedPair, Geometry, Measurements, Motion, Noise, PairMeasurements, Protocol,
     ProtocolPair,
@@ -16,7 +15,7 @@ use platform_model::{
 
 use crate::error::SolveError;
 use crate::model::LengthModel;
-use crate::stage3::{PointStd, covariance_std};
+use crate::stage3::{PointStd, covariance_std, geometry_variance};
 
 /// Options of [`plan`].
 #[derive(Debug, Clone, PartialEq)]
@@ -125,36 +124,6 @@ pub fn exact_measurements(
                 poses: a.iter().map(|t| g.pair_leg_lengths(*p, *t)).collect(),
             })
             .collect(),
-    }
-}
-
-/// Trace of the geometry block of `(JᵀJ)⁻¹` (mm² per unit σ²), through the Schur complement.
-fn geometry_variance(model: &LengthModel, x: &DVector<f64>) -> f64 {
-    let j = model.jacobian(x);
-    let ng = model.n_geometry();
-    let jg = j.columns(0, ng);
-    let mut s = jg.transpose() * jg;
-    for (i, rows) in model.pose_rows().iter().enumerate() {
-        let col = ng + i;
-        let mut d = 0.0;
-        let mut b = DVector::<f64>::zeros(ng);
-        for r in rows.clone() {
-            let v = j[(r, col)];
-            d += v * v;
-            for c in 0..ng {
-                b[c] += j[(r, c)] * v;
-            }
-        }
-        if d > 0.0 {
-            s -= &b * b.transpose() / d;
-        }
-    }
-    match s.cholesky() {
-        Some(ch) => {
-            let inv: DMatrix<f64> = ch.inverse();
-            inv.trace()
-        }
-        None => f64::INFINITY,
     }
 }
 

@@ -369,3 +369,33 @@ pub fn covariance_std(model: &LengthModel, x: &DVector<f64>, sigma: f64) -> Poin
         },
     }
 }
+
+/// Trace of the geometry block of `(JᵀJ)⁻¹` (mm² per unit σ²), through the Schur complement.
+pub(crate) fn geometry_variance(model: &LengthModel, x: &DVector<f64>) -> f64 {
+    let j = model.jacobian(x);
+    let ng = model.n_geometry();
+    let jg = j.columns(0, ng);
+    let mut s = jg.transpose() * jg;
+    for (i, rows) in model.pose_rows().iter().enumerate() {
+        let col = ng + i;
+        let mut d = 0.0;
+        let mut b = DVector::<f64>::zeros(ng);
+        for r in rows.clone() {
+            let v = j[(r, col)];
+            d += v * v;
+            for c in 0..ng {
+                b[c] += j[(r, c)] * v;
+            }
+        }
+        if d > 0.0 {
+            s -= &b * b.transpose() / d;
+        }
+    }
+    match s.cholesky() {
+        Some(ch) => {
+            let inv: DMatrix<f64> = ch.inverse();
+            inv.trace()
+        }
+        None => f64::INFINITY,
+    }
+}
