@@ -1,0 +1,229 @@
+//! End-to-end tests of `calibrate`, `roots`, `plan` and `demo` through the real binary.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn gough_calib(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gough-calib")).args(args).output().expect("the binary runs")
+}
+
+fn ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "exit {:?}: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A robot file for a non-symmetric, non-coplanar hexapod with a tilted home pose, and a copy
+/// whose points are off by up to `err` mm (the nominal).
+fn robot_files(dir: &Path, err: f64) -> (std::path::PathBuf, std::path::PathBuf) {
+    let base = [
+        [310.0, 95.0, 4.0],
+        [-70.0, 320.0, -6.0],
+        [-240.0, 220.0, 8.0],
+        [-255.0, -200.0, -3.0],
+        [-60.0, -330.0, 5.0],
+        [300.0, -120.0, -7.0],
+    ];
+    let platform = [
+        [95.0, 80.0, 6.0],
+        [25.0, 125.0, -4.0],
+        [-120.0, 40.0, 3.0],
+        [-118.0, -36.0, -5.0],
+        [22.0, -128.0, 7.0],
+        [93.0, -79.0, -2.0],
+    ];
+    let fmt = |pts: &[[f64; 3]; 6], d: f64| {
+        let rows: Vec<String> = pts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let e = d * ((i as f64 * 0.7).sin());
+                format!("[{}, {}, {}]", p[0] + e, p[1] - 0.5 * e, p[2] + 0.3 * e)
+            })
+            .collect();
+        format!("[{}]", rows.join(", "))
+    };
+    let home = "[home]\nposition = [12.0, -8.0, 560.0]\nrotation = [[0.9961946980917455, 0.0, 0.08715574274765817], [0.0, 1.0, 0.0], [-0.08715574274765817, 0.0, 0.9961946980917455]]\n";
+    let truth = dir.join("truth.toml");
+    let nominal = dir.join("nominal.toml");
+    fs::write(&truth, format!("name = \"truth\"\nbase = {}\nplatform = {}\n{home}", fmt(&base, 0.0), fmt(&platform, 0.0))).unwrap();
+    fs::write(&nominal, format!("name = \"nominal\"\nbase = {}\nplatform = {}\n{home}", fmt(&base, err), fmt(&platform, err))).unwrap();
+    (truth, nominal)
+}
+
+fn protocol(dir: &Path, noise: &str, angles: &str, poses_third_pair: Option<&str>) -> std::path::PathBuf {
+    let mut t = format!("seed = 4\nnoise = {noise}\n");
+    for k in 2..=5 {
+        let a = if k == 4 { poses_third_pair.unwrap_or(angles) } else { angles };
+        t += &format!("[[pair]]\nclamped = [1, {k}]\nangles = {a}\n");
+    }
+    let p = dir.join("protocol.toml");
+    fs::write(&p, t).unwrap();
+    p
+}
+
+fn vec3(v: &Value) -> [f64; 3] {
+    let a = v.as_array().unwrap();
+    [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
+}
+
+#[test]
+fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
+    let dir = tempfile::tempdir().unwrap();
+    let (truth, nominal) = robot_files(dir.path(), 3.0);
+    let p = protocol(dir.path(), "{ kind = \"none\" }", "[-55, -20, 25, 60]", None);
+    let m = dir.path().join("m.toml");
+    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
+    let out = dir.path().join("calibrated.toml");
+    let text = ok(&gough_calib(&["calibrate", "--nominal", s(&nominal), "--measurements", s(&m), "--json", "-o", s(&out)]));
+    let v: Value = serde_json::from_str(&text).expect("valid JSON");
+    let cands = v["candidates"].as_array().unwrap();
+    assert!(cands.len() >= 64, "mirror and radial images are listed");
+    for (i, c) in cands.iter().enumerate() {
+        assert_eq!(c["rank"].as_u64().unwrap(), i as u64 + 1);
+        for key in ["rms_residual_mm", "distance_to_nominal_mm", "home_frame", "angles_deg", "std_mm"] {
+            assert!(!c[key].is_null(), "candidate {i} lacks {key}");
+        }
+    }
+    let best = &cands[0];
+    assert!(best["home_frame"]["base"][0].is_null(), "a1 is not identified");
+    assert!(best["std_mm"]["base"][0].is_null());
+    assert_eq!(vec3(&best["home_frame"]["platform"][0]), [0.0, 0.0, 0.0]);
+    assert_eq!(best["angles_deg"]["1-2"].as_array().unwrap().len(), 4);
+    // the true robot in its home frame, computed independently from the truth file
+    let g = platform_model::load_robot(s(&truth)).unwrap().in_home_frame().unwrap();
+    for j in 1..6 {
+        let a = vec3(&best["home_frame"]["base"][j]);
+        let b = vec3(&best["home_frame"]["platform"][j]);
+        for c in 0..3 {
+            assert!((a[c] - g.base[j][c]).abs() < 1e-6, "a{} {c}", j + 1);
+            assert!((b[c] - g.platform[j][c]).abs() < 1e-6, "b{} {c}", j + 1);
+        }
+    }
+    for (a, t) in best["angles_deg"]["1-3"].as_array().unwrap().iter().zip([-55.0, -20.0, 25.0, 60.0]) {
+        assert!((a.as_f64().unwrap() - t).abs() < 1e-7);
+    }
+    assert!(v["exact_fit_alternatives"].as_u64().unwrap() >= 63);
+    // the robot file: valid, a1 from the nominal, and it reproduces the measured lengths
+    let written = fs::read_to_string(&out).unwrap();
+    assert!(written.contains("not_identified = [\"base[0]\"]"));
+    let cal = platform_model::parse_robot(&written).unwrap();
+    let nom = platform_model::load_robot(s(&nominal)).unwrap();
+    assert_eq!(cal.base()[0], nom.base()[0]);
+    let meas = platform_model::parse_measurements(&fs::read_to_string(&m).unwrap()).unwrap();
+    let home = cal.home_lengths();
+    for j in 1..6 {
+        assert!((home[j] - meas.home[j]).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn calibrate_report_names_the_best_and_the_alternatives() {
+    let dir = tempfile::tempdir().unwrap();
+    let (truth, nominal) = robot_files(dir.path(), 2.0);
+    let p = protocol(dir.path(), "{ kind = \"uniform\", amplitude = 0.001 }", "[-55, -20, 25, 60]", None);
+    let m = dir.path().join("m.toml");
+    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
+    let text = ok(&gough_calib(&["calibrate", "--nominal", s(&nominal), "--measurements", s(&m), "--noise-amplitude", "0.001"]));
+    assert!(text.contains("best candidate"), "{text}");
+    assert!(text.contains("not identified"));
+    assert!(text.contains("distinct solutions"));
+    assert!(text.contains("σ = 5.774e-4 mm (given"));
+}
+
+#[test]
+fn roots_json_lists_eight_roots_per_pair_with_the_true_angles() {
+    let dir = tempfile::tempdir().unwrap();
+    let (truth, _) = robot_files(dir.path(), 0.0);
+    let p = protocol(dir.path(), "{ kind = \"none\" }", "[-50, -15, 20, 70]", None);
+    let m = dir.path().join("m.toml");
+    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
+    let v: Value = serde_json::from_str(&ok(&gough_calib(&["roots", "--measurements", s(&m), "--json"]))).unwrap();
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 4);
+    for pair in pairs {
+        let roots = pair["roots"].as_array().unwrap();
+        assert_eq!(roots.len(), 8, "every root listed with multiplicity");
+        let count = |k: &str| roots.iter().filter(|r| r["kind"] == k).count();
+        assert_eq!(count("spurious"), 6);
+        assert_eq!(count("candidate"), 2);
+        let found = roots.iter().filter(|r| r["kind"] == "candidate").any(|r| {
+            let a: Vec<f64> = r["angles_deg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let t = [-50.0, -15.0, 20.0, 70.0];
+            a.iter().zip(t).all(|(x, y)| (x - y).abs() < 1e-7) || a.iter().zip(t).all(|(x, y)| (x + y).abs() < 1e-7)
+        });
+        assert!(found, "true angles (or their mirror) among the candidates");
+        assert!(roots.iter().all(|r| r["t1"]["re"].is_f64() && r["t1"]["im"].is_f64()));
+    }
+    let table = ok(&gough_calib(&["roots", "--measurements", s(&m)]));
+    assert!(table.contains("home pose") && table.contains("cyclic point") && table.contains("candidate"));
+}
+
+#[test]
+fn three_poses_per_pair_are_refused_by_roots_and_calibrate() {
+    let dir = tempfile::tempdir().unwrap();
+    let (truth, nominal) = robot_files(dir.path(), 1.0);
+    let p = protocol(dir.path(), "{ kind = \"none\" }", "[-50, -15, 20, 70]", Some("[-40, 10, 50]"));
+    let m = dir.path().join("m.toml");
+    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
+    let out = dir.path().join("out.toml");
+    for args in [
+        vec!["roots", "--measurements", s(&m)],
+        vec!["calibrate", "--nominal", s(&nominal), "--measurements", s(&m), "-o", s(&out)],
+    ] {
+        let o = gough_calib(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("at least 4 poses"), "{err}");
+        assert!(!err.contains("panicked"));
+    }
+    assert!(!out.exists());
+}
+
+#[test]
+fn plan_json_feeds_simulate_and_calibrate() {
+    let dir = tempfile::tempdir().unwrap();
+    let proto = dir.path().join("plan.toml");
+    let text = ok(&gough_calib(&[
+        "plan", "--nominal", "builtin:nategh-agheli-2009", "--stroke", "520,700", "--json", "-o", s(&proto),
+    ]));
+    let v: Value = serde_json::from_str(&text).unwrap();
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 4);
+    for p in pairs {
+        assert_eq!(p["angles_deg"].as_array().unwrap().len(), 4);
+        assert_eq!(p["lengths_mm"].as_array().unwrap().len(), 4);
+        let driven = p["driven"].as_u64().unwrap();
+        assert!((1..=6).contains(&driven) && !p["clamped"].as_array().unwrap().iter().any(|c| c.as_u64() == Some(driven)));
+        for l in p["lengths_mm"].as_array().unwrap() {
+            let l = l.as_f64().unwrap();
+            assert!((520.0..=700.0).contains(&l), "commanded length {l} within the stroke");
+        }
+    }
+    assert!(v["predicted_std_mm"]["rms_base"].as_f64().unwrap() > 0.0);
+    let m = dir.path().join("m.toml");
+    ok(&gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009-measured", "--protocol", s(&proto), "-o", s(&m)]));
+    ok(&gough_calib(&["calibrate", "--nominal", "builtin:nategh-agheli-2009", "--measurements", s(&m)]));
+}
+
+#[test]
+fn demo_prints_the_paper_table() {
+    let text = ok(&gough_calib(&["demo", "--trials", "10"]));
+    for needle in ["0.191", "0.035", "1.2e-10", "Cramér–Rao", "Left-Hand", "no published geometry"] {
+        assert!(text.contains(needle), "demo output lacks {needle}: {text}");
+    }
+    let v: Value = serde_json::from_str(&ok(&gough_calib(&["demo", "--trials", "4", "--json"]))).unwrap();
+    assert!(v["noise_free"]["rms_base"].as_f64().unwrap() < 1e-8);
+    assert!(v["cramer_rao"]["rms_base"].as_f64().unwrap() > 0.0);
+}
