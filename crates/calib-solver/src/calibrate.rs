@@ -409,6 +409,12 @@ pub fn calibrate(
                 .map(|s| s.candidates().len())
                 .collect();
             let total: usize = counts.iter().product();
+            // every pair has exactly the mirror pair (θ, X, Y) / (−θ, X, −Y) as its candidates
+            let mirror_pairs = stage1_results.iter().all(|s| {
+                let c = s.candidates();
+                c.len() == 2
+                    && c[0].angles.iter().zip(&c[1].angles).all(|(a, b)| (a + b).abs() <= 1e-9 * (1.0 + a.abs()))
+            });
             let mut choice = vec![0usize; counts.len()];
             for _ in 0..total.min(4096) {
                 let inv: Vec<PairInvariants> = stage1_results
@@ -416,7 +422,19 @@ pub fn calibrate(
                     .zip(&choice)
                     .map(|(s, &c)| PairInvariants::new(s.pair.second(), s.free, s.candidates()[c]))
                     .collect();
-                let s2 = stage2(&inv, &nominal_h, &m.home);
+                // a branch and its complement (every pair's mirror choice flipped) are exact
+                // mirror images (X unchanged, Y negated): stage 2 of one, mirrored z → −z, is the
+                // other's, with the same residual
+                let complement: Vec<usize> = choice.iter().map(|c| 1 - c.min(&1)).collect();
+                let mirrored = if mirror_pairs {
+                    branches.iter().find(|b: &&BranchReport| b.choice == complement).map(|b| b.stage2.mirrored())
+                } else {
+                    None
+                };
+                let s2 = match mirrored {
+                    Some(s2) => s2,
+                    None => stage2(&inv, &nominal_h, &m.home),
+                };
                 let pick = s2.nearest_choice(&nominal_h);
                 if let Some(g) = s2.geometry(pick, &nominal_h) {
                     let angles: Vec<Vec<f64>> = stage1_results

@@ -12,6 +12,29 @@ use platform_model::{
     ClampedPair, HomeGeometry, Measurements, cross_matrix, rodrigues, rodrigues_dtheta,
 };
 
+/// One row of the Jacobian: its nonzero geometry entries (parameter index, value) and, for a pose
+/// residual, the derivative with respect to that pose's angle (pose index, value).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SparseRow {
+    entries: [(usize, f64); 12],
+    len: usize,
+    /// (pose index, ∂r/∂θ) for pose residuals.
+    pub angle: Option<(usize, f64)>,
+}
+
+impl Default for SparseRow {
+    fn default() -> Self {
+        SparseRow { entries: [(0, 0.0); 12], len: 0, angle: None }
+    }
+}
+
+impl SparseRow {
+    /// The nonzero geometry entries (an index may repeat when two points share it; add them).
+    pub fn geometry(&self) -> &[(usize, f64)] {
+        &self.entries[..self.len]
+    }
+}
+
 /// One pose's data: which pair, and the six recorded lengths.
 #[derive(Debug, Clone, PartialEq)]
 struct PoseRow {
@@ -186,15 +209,30 @@ impl LengthModel {
         r
     }
 
-    /// Analytic Jacobian of [`LengthModel::residuals`].
+    /// Analytic Jacobian of [`LengthModel::residuals`], dense.
     pub fn jacobian(&self, x: &DVector<f64>) -> DMatrix<f64> {
-        let (a, b) = self.points(x);
         let mut jac = DMatrix::zeros(self.n_residuals(), self.n_params());
-        let mut row = 0;
-        let add_point = |jac: &mut DMatrix<f64>, row: usize, point: usize, grad: &Vector3<f64>| {
+        for (r, row) in self.jacobian_rows(x).iter().enumerate() {
+            for &(i, v) in row.geometry() {
+                jac[(r, i)] += v;
+            }
+            if let Some((i, v)) = row.angle {
+                jac[(r, self.n_geom + i)] = v;
+            }
+        }
+        jac
+    }
+
+    /// Analytic Jacobian of [`LengthModel::residuals`], row by row: each residual depends on at
+    /// most 12 geometry parameters (a_j, b_j, and the clamped pair's b_p, b_k) and one angle.
+    pub fn jacobian_rows(&self, x: &DVector<f64>) -> Vec<SparseRow> {
+        let (a, b) = self.points(x);
+        let mut out = Vec::with_capacity(self.n_residuals());
+        let add = |row: &mut SparseRow, point: usize, grad: &Vector3<f64>| {
             for c in 0..3 {
                 if let Some(i) = self.index[point][c] {
-                    jac[(row, i)] += grad[c];
+                    row.entries[row.len] = (i, grad[c]);
+                    row.len += 1;
                 }
             }
         };
@@ -202,9 +240,10 @@ impl LengthModel {
             if self.identified_legs[j] {
                 let e = a[j] - b[j];
                 let g = e / e.norm();
-                add_point(&mut jac, row, j, &g);
-                add_point(&mut jac, row, 6 + j, &(-g));
-                row += 1;
+                let mut row = SparseRow::default();
+                add(&mut row, j, &g);
+                add(&mut row, 6 + j, &(-g));
+                out.push(row);
             }
         }
         for (i, pose) in self.poses.iter().enumerate() {
@@ -228,18 +267,19 @@ impl LengthModel {
                 let drw_dv = -cross_matrix(&w) * s
                     + (v * w.transpose() + Matrix3::identity() * v.dot(&w)) * (1.0 - co);
                 let dbp_dv = drw_dv * proj; // ∂B'/∂b_k ; ∂B'/∂b_p via v is −this
-                add_point(&mut jac, row, j, &g);
+                let mut row = SparseRow::default();
+                add(&mut row, j, &g);
                 // B' depends on b_j (R), b_p (I − R, and through v), b_k (through v)
                 let gb = -g;
-                add_point(&mut jac, row, 6 + j, &(rot.transpose() * gb));
+                add(&mut row, 6 + j, &(rot.transpose() * gb));
                 let dp = Matrix3::identity() - rot - dbp_dv;
-                add_point(&mut jac, row, 6 + p, &(dp.transpose() * gb));
-                add_point(&mut jac, row, 6 + k, &(dbp_dv.transpose() * gb));
-                jac[(row, self.n_geom + i)] = gb.dot(&(drot * w));
-                row += 1;
+                add(&mut row, 6 + p, &(dp.transpose() * gb));
+                add(&mut row, 6 + k, &(dbp_dv.transpose() * gb));
+                row.angle = Some((i, gb.dot(&(drot * w))));
+                out.push(row);
             }
         }
-        jac
+        out
     }
 
     /// Residual rows of each pose (after the home rows), in parameter order of the angles.

@@ -16,7 +16,7 @@
 
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::storage::Owned;
-use nalgebra::{DMatrix, DVector, Dyn, Matrix3, U7, Vector3};
+use nalgebra::{DVector, Dyn, Matrix3, U7, Vector3};
 use platform_model::HomeGeometry;
 
 use crate::stage1::PairSolution;
@@ -88,24 +88,38 @@ fn params_from_dirs(v: &[Vector3<f64>; 6]) -> [f64; 7] {
     p
 }
 
+/// Rows per leg: two per pair (1,k), k = 2..6.
+const MAX_ROWS: usize = 10;
+
+struct Rows {
+    a: [Vector3<f64>; MAX_ROWS],
+    y: [f64; MAX_ROWS],
+    n: usize,
+}
+
 struct System<'a> {
     pairs: &'a [PairInvariants],
 }
 
 impl System<'_> {
-    fn rows(&self, v: &[Vector3<f64>; 6], j: usize) -> (Vec<Vector3<f64>>, Vec<f64>) {
-        let mut rows = Vec::new();
-        let mut rhs = Vec::new();
+    /// The X and Y rows of leg j (two per pair that leaves it free) and their right-hand sides.
+    /// At most 5 pairs (1,k) exist, so at most 10 rows: fixed arrays, no allocation.
+    fn rows(&self, v: &[Vector3<f64>; 6], j: usize) -> Rows {
+        let mut out = Rows { a: [Vector3::zeros(); MAX_ROWS], y: [0.0; MAX_ROWS], n: 0 };
         for p in self.pairs {
             if let Some(c) = p.free.iter().position(|&f| f == j) {
+                if out.n + 2 > MAX_ROWS {
+                    break;
+                }
                 let vk = v[p.k];
-                rows.push((Matrix3::identity() - vk * vk.transpose()) * v[j]);
-                rhs.push(p.x[c]);
-                rows.push(v[j].cross(&vk));
-                rhs.push(p.y[c]);
+                out.a[out.n] = (Matrix3::identity() - vk * vk.transpose()) * v[j];
+                out.y[out.n] = p.x[c];
+                out.a[out.n + 1] = v[j].cross(&vk);
+                out.y[out.n + 1] = p.y[c];
+                out.n += 2;
             }
         }
-        (rows, rhs)
+        out
     }
 
     /// `(AᵀA)⁻¹` of one leg's rows: Cholesky, or a pseudo-inverse when rank-deficient.
@@ -147,14 +161,15 @@ impl System<'_> {
         let mut out = Vec::with_capacity(8 * self.pairs.len());
         let mut us = [Vector3::zeros(); 6];
         for j in 1..6 {
-            let (rows, rhs) = self.rows(&v, j);
+            let r = self.rows(&v, j);
+            let (rows, rhs) = (&r.a[..r.n], &r.y[..r.n]);
             if rows.is_empty() {
                 continue;
             }
-            let inv = Self::normal_inverse(&rows);
-            let u = Self::solve_u(&rows, &rhs, &inv);
+            let inv = Self::normal_inverse(rows);
+            let u = Self::solve_u(rows, rhs, &inv);
             us[j] = u;
-            for (r, y) in rows.iter().zip(&rhs) {
+            for (r, y) in rows.iter().zip(rhs) {
                 out.push(y - r.dot(&u));
             }
         }
@@ -185,64 +200,67 @@ impl System<'_> {
     /// Kaufman's cheaper approximation drops the second term; far from a consistent branch the
     /// residual is large and the approximation then misleads Levenberg–Marquardt, so the exact
     /// form is used.
-    fn jacobian(&self, p: &[f64]) -> DMatrix<f64> {
+    fn jacobian(&self, p: &[f64]) -> nalgebra::OMatrix<f64, Dyn, U7> {
         let v = dir_from_params(p);
-        let mut blocks = Vec::new();
-        let mut total = 0;
+        let n_rows: usize = (1..6)
+            .map(|j| 2 * self.pairs.iter().filter(|pr| pr.free.contains(&j)).count())
+            .sum();
+        let mut jac = nalgebra::OMatrix::<f64, Dyn, U7>::zeros(n_rows);
+        let mut r0 = 0;
+        let derivs: [Vec<(usize, Vector3<f64>)>; 6] = std::array::from_fn(|j| Self::dir_derivatives(p, j));
         for j in 1..6 {
-            let (rows, rhs) = self.rows(&v, j);
+            let rw = self.rows(&v, j);
+            let (rows, rhs) = (&rw.a[..rw.n], &rw.y[..rw.n]);
             if rows.is_empty() {
                 continue;
             }
-            let inv = Self::normal_inverse(&rows);
-            let u = Self::solve_u(&rows, &rhs, &inv);
-            let res: Vec<f64> = rows.iter().zip(&rhs).map(|(r, y)| y - r.dot(&u)).collect();
-            // per row and parameter: the derivative of the row vector
-            let mut dau = DMatrix::<f64>::zeros(rows.len(), 7);
-            let mut g = nalgebra::Matrix3xX::<f64>::zeros(7);
-            let mut r = 0;
+            let inv = Self::normal_inverse(rows);
+            let u = Self::solve_u(rows, rhs, &inv);
             let vj = v[j];
+            // dau[r][c] = ((∂A/∂p_c) u)_r and g[c] = (∂A/∂p_c)ᵀ r, with r the residual
+            let mut dau = [[0.0f64; 7]; MAX_ROWS];
+            let mut g = [Vector3::<f64>::zeros(); 7];
+            let mut r = 0;
             for pr in self.pairs {
                 if !pr.free.contains(&j) {
                     continue;
                 }
                 let vk = v[pr.k];
+                let (res_x, res_y) = (rhs[r] - rows[r].dot(&u), rhs[r + 1] - rows[r + 1].dot(&u));
                 let mut add = |pi: usize, dx: Vector3<f64>, dy: Vector3<f64>| {
-                    dau[(r, pi)] += dx.dot(&u);
-                    dau[(r + 1, pi)] += dy.dot(&u);
-                    let mut col = g.column_mut(pi);
-                    col += dx * res[r] + dy * res[r + 1];
+                    dau[r][pi] += dx.dot(&u);
+                    dau[r + 1][pi] += dy.dot(&u);
+                    g[pi] += dx * res_x + dy * res_y;
                 };
-                for (pi, dv) in Self::dir_derivatives(p, j) {
+                for (pi, dv) in &derivs[j] {
                     // X row (I − v_k v_kᵀ) v_j, Y row v_j × v_k
-                    add(pi, dv - vk * vk.dot(&dv), dv.cross(&vk));
+                    add(*pi, dv - vk * vk.dot(dv), dv.cross(&vk));
                 }
-                for (pi, dv) in Self::dir_derivatives(p, pr.k) {
-                    add(pi, -(dv * vk.dot(&vj) + vk * dv.dot(&vj)), vj.cross(&dv));
+                for (pi, dv) in &derivs[pr.k] {
+                    add(*pi, -(dv * vk.dot(&vj) + vk * dv.dot(&vj)), vj.cross(dv));
                 }
                 r += 2;
             }
-            let a = DMatrix::from_fn(rows.len(), 3, |i, c| rows[i][c]);
-            let inv_d = DMatrix::from_fn(3, 3, |i, c| inv[(i, c)]);
-            let g_d = DMatrix::from_fn(3, 7, |i, c| g[(i, c)]);
-            let atd = a.transpose() * &dau;
-            let block = &a * (&inv_d * (atd - g_d)) - dau;
-            total += block.nrows();
-            blocks.push(block);
-        }
-        let mut jac = DMatrix::zeros(total, 7);
-        let mut r0 = 0;
-        for b in blocks {
-            jac.view_mut((r0, 0), (b.nrows(), 7)).copy_from(&b);
-            r0 += b.nrows();
+            // column c: A (AᵀA)⁻¹ (Aᵀ dau_c − g_c) − dau_c
+            for c in 0..7 {
+                let mut atd = Vector3::zeros();
+                for (row, d) in rows.iter().zip(&dau[..rows.len()]) {
+                    atd += row * d[c];
+                }
+                let w = inv * (atd - g[c]);
+                for (i, row) in rows.iter().enumerate() {
+                    jac[(r0 + i, c)] = row.dot(&w) - dau[i][c];
+                }
+            }
+            r0 += rows.len();
         }
         jac
     }
 
     #[cfg(test)]
-    fn jacobian_fd(&self, p: &[f64]) -> DMatrix<f64> {
+    fn jacobian_fd(&self, p: &[f64]) -> nalgebra::OMatrix<f64, Dyn, U7> {
         let base = self.residuals(p).0;
-        let mut jac = DMatrix::zeros(base.len(), 7);
+        let mut jac = nalgebra::OMatrix::<f64, Dyn, U7>::zeros(base.len());
         for c in 0..7 {
             let h = 1e-7;
             let mut pp = p.to_vec();
@@ -277,7 +295,6 @@ impl LeastSquaresProblem<f64, Dyn, U7> for Problem<'_> {
     }
     fn jacobian(&self) -> Option<nalgebra::OMatrix<f64, Dyn, U7>> {
         let j = self.sys.jacobian(self.p.as_slice());
-        let j = nalgebra::OMatrix::<f64, Dyn, U7>::from_fn(j.nrows(), |r, c| j[(r, c)]);
         j.iter().all(|x| x.is_finite()).then_some(j)
     }
 }
@@ -306,11 +323,11 @@ pub fn radial_roots(u: &Vector3<f64>, v: &Vector3<f64>, home_length: f64) -> Opt
     Some([s1.sqrt(), s2.sqrt()])
 }
 
-/// Evaluation budget of stage 2 (the crate's `patience`: at most 10·(7+1) = 80 residual
+/// Evaluation budget of stage 2 (the crate's `patience`: at most 5·(7+1) = 40 residual
 /// evaluations). A consistent branch converges in under 10 from the nominal; an inconsistent one
 /// (wrong mirror choice for some pair) has no exact solution and is handed to stage 3 wherever its
 /// budget ends, since stage 3 decides on the raw lengths.
-const STAGE2_PATIENCE: usize = 10;
+const STAGE2_PATIENCE: usize = 5;
 
 /// Stage 2 from the nominal directions.
 ///
@@ -377,6 +394,18 @@ impl Stage2Result {
         g.platform[1].z = 0.0;
         g.platform[2].z = 0.0;
         Some(g)
+    }
+
+    /// The mirror image `z → −z` of this result: the exact stage-2 solution of the invariants
+    /// with every Y negated (no evaluation needed).
+    pub fn mirrored(&self) -> Stage2Result {
+        let m = |v: &Vector3<f64>| Vector3::new(v.x, v.y, -v.z);
+        Stage2Result {
+            directions: self.directions.map(|v| m(&v)),
+            u: self.u.map(|v| m(&v)),
+            evaluations: 0,
+            ..self.clone()
+        }
     }
 
     /// The root per leg closest to the nominal |b_j|.

@@ -47,7 +47,7 @@ pub enum Termination {
     /// Hit the evaluation limit.
     MaxEvaluations,
     /// Progress stalled far from any fit of the data (RMS above the stall threshold and less than
-    /// 10 % cost decrease over 10 steps): a wrong branch's basin, kept and ranked as it is.
+    /// 10 % cost decrease over 6 steps): a wrong branch's basin, kept and ranked as it is.
     Stalled,
     /// Numerical failure (NaN, singular Jacobian at machine precision, …).
     Failed(String),
@@ -83,7 +83,7 @@ pub struct Stage3Options {
     /// Relative step tolerance of [`refine`]. Default 1e-12.
     pub xtol: f64,
     /// [`refine`] gives up on a start whose RMS residual stays above this (mm) while the cost
-    /// decreases by less than 10 % over 10 accepted steps. Default ∞ (never); the calibration
+    /// decreases by less than 10 % over 6 accepted steps. Default ∞ (never); the calibration
     /// sets it to its "not a fit" threshold, so that wrong branches cost little.
     pub stall_above_rms: f64,
 }
@@ -126,39 +126,39 @@ pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) ->
             termination: Termination::Failed("non-finite start".into()),
         };
     }
-    let rows_of_pose = model.pose_rows();
     let m = r.len() as f64;
     let mut history: Vec<f64> = vec![cost];
     'outer: for _ in 0..opts.max_iterations {
-        if history.len() > 10 {
-            let old = history[history.len() - 11];
+        if history.len() > 6 {
+            let old = history[history.len() - 7];
             if cost > 0.9 * old && (cost / m).sqrt() > opts.stall_above_rms {
                 termination = Termination::Stalled;
                 break;
             }
         }
-        let j = model.jacobian(&x);
-        let jg = j.columns(0, ng);
-        let a = jg.transpose() * jg;
-        let gg = jg.transpose() * &r;
+        // normal equations from the sparse rows: A = J_gᵀJ_g, B = J_gᵀJ_θ, D = diag(J_θᵀJ_θ)
         let np = n - ng;
-        let mut bcols = DMatrix::zeros(ng, np);
-        let mut d = DVector::zeros(np);
-        let mut gt = DVector::zeros(np);
-        for (i, rows) in rows_of_pose.iter().enumerate() {
-            let col = ng + i;
-            let mut dd = 0.0;
-            let mut g = 0.0;
-            for row in rows.clone() {
-                let v = j[(row, col)];
-                dd += v * v;
-                g += v * r[row];
-                for c in 0..ng {
-                    bcols[(c, i)] += j[(row, c)] * v;
+        let mut a = DMatrix::<f64>::zeros(ng, ng);
+        let mut gg = DVector::<f64>::zeros(ng);
+        let mut bcols = DMatrix::<f64>::zeros(ng, np);
+        let mut d = DVector::<f64>::zeros(np);
+        let mut gt = DVector::<f64>::zeros(np);
+        for (row, jr) in model.jacobian_rows(&x).iter().enumerate() {
+            let e = jr.geometry();
+            let res = r[row];
+            for &(i1, v1) in e {
+                gg[i1] += v1 * res;
+                for &(i2, v2) in e {
+                    a[(i1, i2)] += v1 * v2;
                 }
             }
-            d[i] = dd;
-            gt[i] = g;
+            if let Some((p, v)) = jr.angle {
+                d[p] += v * v;
+                gt[p] += v * res;
+                for &(i1, v1) in e {
+                    bcols[(i1, p)] += v1 * v;
+                }
+            }
         }
         if gg.amax().max(gt.amax()) == 0.0 {
             termination = Termination::Converged;
