@@ -7,7 +7,9 @@
 //! `PROPTEST_CASES=20000 cargo test --release --test integration fuzz`.)
 
 use calib_solver::{CalibrationOptions, calibrate};
-use platform_model::{builtin, parse_measurements, parse_protocol, parse_robot, simulate, write_measurements};
+use platform_model::{
+    builtin, parse_measurements, parse_protocol, parse_robot, simulate, write_measurements,
+};
 use proptest::prelude::*;
 
 use crate::solver::paper_protocol;
@@ -15,7 +17,11 @@ use crate::solver::paper_protocol;
 /// A valid measurement file of the paper's protocol (noise 1 µm).
 fn valid_measurements() -> String {
     let truth = builtin("nategh-agheli-2009-measured").unwrap();
-    let p = paper_protocol([-60.0, -25.0, 30.0, 65.0], platform_model::Noise::Uniform { amplitude: 0.001 }, 9);
+    let p = paper_protocol(
+        [-60.0, -25.0, 30.0, 65.0],
+        platform_model::Noise::Uniform { amplitude: 0.001 },
+        9,
+    );
     write_measurements(&simulate(&truth, &p).unwrap().measurements, &["fuzz seed"])
 }
 
@@ -27,8 +33,31 @@ const VALID_PROTOCOL: &str = "noise = { kind = \"uniform\", amplitude = 0.001 }\
 
 /// Replacement tokens that stress the parsers and the solver.
 const TOKENS: &[&str] = &[
-    "nan", "inf", "-inf", "0", "-1", "1e308", "-0.0", "1e-300", "7", "[", "]", "=", "\"", ",", "\n", "[[pair]]",
-    "clamped = [1, 1]", "poses = []", "home = [1,2,3]", "units = \"m\"", "600.0", "604.8652", "#", "{", "}",
+    "nan",
+    "inf",
+    "-inf",
+    "0",
+    "-1",
+    "1e308",
+    "-0.0",
+    "1e-300",
+    "7",
+    "[",
+    "]",
+    "=",
+    "\"",
+    ",",
+    "\n",
+    "[[pair]]",
+    "clamped = [1, 1]",
+    "poses = []",
+    "home = [1,2,3]",
+    "units = \"m\"",
+    "600.0",
+    "604.8652",
+    "#",
+    "{",
+    "}",
 ];
 
 #[derive(Debug, Clone)]
@@ -45,17 +74,21 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         (any::<usize>(), 1usize..12).prop_map(|(at, len)| Mutation::Delete { at, len }),
         (any::<usize>(), 0..TOKENS.len()).prop_map(|(at, token)| Mutation::Insert { at, token }),
-        (any::<usize>(), 1usize..8, 0..TOKENS.len()).prop_map(|(at, len, token)| Mutation::Replace { at, len, token }),
+        (any::<usize>(), 1usize..8, 0..TOKENS.len())
+            .prop_map(|(at, len, token)| Mutation::Replace { at, len, token }),
         any::<usize>().prop_map(|line| Mutation::DuplicateLine { line }),
         any::<usize>().prop_map(|line| Mutation::DropLine { line }),
-        (any::<usize>(), prop_oneof![
-            -1e3..1e3f64,
-            Just(f64::NAN),
-            Just(f64::INFINITY),
-            Just(0.0),
-            Just(1e12),
-            Just(-604.8652),
-        ])
+        (
+            any::<usize>(),
+            prop_oneof![
+                -1e3..1e3f64,
+                Just(f64::NAN),
+                Just(f64::INFINITY),
+                Just(0.0),
+                Just(1e12),
+                Just(-604.8652),
+            ]
+        )
             .prop_map(|(nth, value)| Mutation::Number { nth, value }),
     ]
 }
@@ -109,7 +142,8 @@ fn apply(text: &str, muts: &[Mutation]) -> String {
                 while i < bytes.len() {
                     if bytes[i].1.is_ascii_digit() {
                         let start = bytes[i].0;
-                        while i < bytes.len() && (bytes[i].1.is_ascii_digit() || bytes[i].1 == '.') {
+                        while i < bytes.len() && (bytes[i].1.is_ascii_digit() || bytes[i].1 == '.')
+                        {
                             i += 1;
                         }
                         let end = if i < bytes.len() { bytes[i].0 } else { s.len() };

@@ -1,5 +1,5 @@
 //! The single integration-test binary of the workspace: one module per area.
 
+mod fuzz;
 mod model;
 mod solver;
-mod fuzz;

@@ -418,13 +418,21 @@ fn a_plan_achieves_the_accuracy_it_predicts() {
     // plan on the nominal with strokes, feed the plan to the simulator as a protocol (driven
     // lengths), calibrate 100 noisy sessions: the RMS error matches the prediction within 20 %
     let (truth, nominal) = measured();
-    let opts = calib_solver::PlanOptions { stroke: Some([520.0, 700.0]), ..Default::default() };
+    let opts = calib_solver::PlanOptions {
+        stroke: Some([520.0, 700.0]),
+        ..Default::default()
+    };
     let plan = calib_solver::plan(&nominal, &opts).unwrap();
     assert!(plan.pairs.iter().all(|p| p.monotonic));
     let t = truth.in_home_frame().unwrap();
     let (mut sb, mut sp, n) = (0.0, 0.0, 100u64);
     for seed in 0..n {
-        let proto = plan.protocol(Noise::Uniform { amplitude: opts.noise_amplitude }, 500 + seed);
+        let proto = plan.protocol(
+            Noise::Uniform {
+                amplitude: opts.noise_amplitude,
+            },
+            500 + seed,
+        );
         let sim = simulate(&truth, &proto).unwrap();
         let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
         let (eb, ep, _) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
@@ -433,6 +441,12 @@ fn a_plan_achieves_the_accuracy_it_predicts() {
     }
     let (rb, rp) = ((sb / n as f64).sqrt(), (sp / n as f64).sqrt());
     let (pb, pp) = (plan.predicted.rms_base(), plan.predicted.rms_platform());
-    assert!((rb / pb - 1.0).abs() < 0.2, "base: achieved {rb} vs predicted {pb}");
-    assert!((rp / pp - 1.0).abs() < 0.2, "platform: achieved {rp} vs predicted {pp}");
+    assert!(
+        (rb / pb - 1.0).abs() < 0.2,
+        "base: achieved {rb} vs predicted {pb}"
+    );
+    assert!(
+        (rp / pp - 1.0).abs() < 0.2,
+        "platform: achieved {rp} vs predicted {pp}"
+    );
 }

@@ -32,8 +32,8 @@ impl RobotSpec {
         match self.path() {
             None => platform_model::load_robot(&self.0).map_err(|e| CliError::input(&self.0, e)),
             Some(p) => {
-                let (g, warnings) =
-                    parse_robot_with_warnings(&read_text(p)?).map_err(|e| CliError::input(&self.0, e))?;
+                let (g, warnings) = parse_robot_with_warnings(&read_text(p)?)
+                    .map_err(|e| CliError::input(&self.0, e))?;
                 warn(&self.0, &warnings);
                 Ok(g)
             }
@@ -72,7 +72,8 @@ fn warn(file: &str, warnings: &[String]) {
 /// Reads and validates a protocol file.
 pub fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
     let shown = path.display().to_string();
-    let (p, warnings) = parse_protocol_with_warnings(&read_text(path)?).map_err(|e| CliError::input(&shown, e))?;
+    let (p, warnings) =
+        parse_protocol_with_warnings(&read_text(path)?).map_err(|e| CliError::input(&shown, e))?;
     warn(&shown, &warnings);
     Ok(p)
 }
@@ -83,8 +84,8 @@ pub fn load_measurements(
     checks: &MeasurementChecks,
 ) -> Result<Measurements, CliError> {
     let shown = path.display().to_string();
-    let (m, warnings) =
-        parse_measurements_with_warnings(&read_text(path)?, checks).map_err(|e| CliError::input(&shown, e))?;
+    let (m, warnings) = parse_measurements_with_warnings(&read_text(path)?, checks)
+        .map_err(|e| CliError::input(&shown, e))?;
     warn(&shown, &warnings);
     Ok(m)
 }

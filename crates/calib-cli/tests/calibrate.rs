@@ -7,7 +7,10 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 fn gough_calib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gough-calib")).args(args).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_gough-calib"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 fn ok(o: &Output) -> String {
@@ -57,15 +60,40 @@ fn robot_files(dir: &Path, err: f64) -> (std::path::PathBuf, std::path::PathBuf)
     let home = "[home]\nposition = [12.0, -8.0, 560.0]\nrotation = [[0.9961946980917455, 0.0, 0.08715574274765817], [0.0, 1.0, 0.0], [-0.08715574274765817, 0.0, 0.9961946980917455]]\n";
     let truth = dir.join("truth.toml");
     let nominal = dir.join("nominal.toml");
-    fs::write(&truth, format!("name = \"truth\"\nbase = {}\nplatform = {}\n{home}", fmt(&base, 0.0), fmt(&platform, 0.0))).unwrap();
-    fs::write(&nominal, format!("name = \"nominal\"\nbase = {}\nplatform = {}\n{home}", fmt(&base, err), fmt(&platform, err))).unwrap();
+    fs::write(
+        &truth,
+        format!(
+            "name = \"truth\"\nbase = {}\nplatform = {}\n{home}",
+            fmt(&base, 0.0),
+            fmt(&platform, 0.0)
+        ),
+    )
+    .unwrap();
+    fs::write(
+        &nominal,
+        format!(
+            "name = \"nominal\"\nbase = {}\nplatform = {}\n{home}",
+            fmt(&base, err),
+            fmt(&platform, err)
+        ),
+    )
+    .unwrap();
     (truth, nominal)
 }
 
-fn protocol(dir: &Path, noise: &str, angles: &str, poses_third_pair: Option<&str>) -> std::path::PathBuf {
+fn protocol(
+    dir: &Path,
+    noise: &str,
+    angles: &str,
+    poses_third_pair: Option<&str>,
+) -> std::path::PathBuf {
     let mut t = format!("seed = 4\nnoise = {noise}\n");
     for k in 2..=5 {
-        let a = if k == 4 { poses_third_pair.unwrap_or(angles) } else { angles };
+        let a = if k == 4 {
+            poses_third_pair.unwrap_or(angles)
+        } else {
+            angles
+        };
         t += &format!("[[pair]]\nclamped = [1, {k}]\nangles = {a}\n");
     }
     let p = dir.join("protocol.toml");
@@ -75,34 +103,72 @@ fn protocol(dir: &Path, noise: &str, angles: &str, poses_third_pair: Option<&str
 
 fn vec3(v: &Value) -> [f64; 3] {
     let a = v.as_array().unwrap();
-    [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
+    [
+        a[0].as_f64().unwrap(),
+        a[1].as_f64().unwrap(),
+        a[2].as_f64().unwrap(),
+    ]
 }
 
 #[test]
 fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
     let dir = tempfile::tempdir().unwrap();
     let (truth, nominal) = robot_files(dir.path(), 3.0);
-    let p = protocol(dir.path(), "{ kind = \"none\" }", "[-55, -20, 25, 60]", None);
+    let p = protocol(
+        dir.path(),
+        "{ kind = \"none\" }",
+        "[-55, -20, 25, 60]",
+        None,
+    );
     let m = dir.path().join("m.toml");
-    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
+    ok(&gough_calib(&[
+        "simulate",
+        "--robot",
+        s(&truth),
+        "--protocol",
+        s(&p),
+        "-o",
+        s(&m),
+    ]));
     let out = dir.path().join("calibrated.toml");
-    let text = ok(&gough_calib(&["calibrate", "--nominal", s(&nominal), "--measurements", s(&m), "--json", "-o", s(&out)]));
+    let text = ok(&gough_calib(&[
+        "calibrate",
+        "--nominal",
+        s(&nominal),
+        "--measurements",
+        s(&m),
+        "--json",
+        "-o",
+        s(&out),
+    ]));
     let v: Value = serde_json::from_str(&text).expect("valid JSON");
     let cands = v["candidates"].as_array().unwrap();
     assert!(cands.len() >= 64, "mirror and radial images are listed");
     for (i, c) in cands.iter().enumerate() {
         assert_eq!(c["rank"].as_u64().unwrap(), i as u64 + 1);
-        for key in ["rms_residual_mm", "distance_to_nominal_mm", "home_frame", "angles_deg", "std_mm"] {
+        for key in [
+            "rms_residual_mm",
+            "distance_to_nominal_mm",
+            "home_frame",
+            "angles_deg",
+            "std_mm",
+        ] {
             assert!(!c[key].is_null(), "candidate {i} lacks {key}");
         }
     }
     let best = &cands[0];
-    assert!(best["home_frame"]["base"][0].is_null(), "a1 is not identified");
+    assert!(
+        best["home_frame"]["base"][0].is_null(),
+        "a1 is not identified"
+    );
     assert!(best["std_mm"]["base"][0].is_null());
     assert_eq!(vec3(&best["home_frame"]["platform"][0]), [0.0, 0.0, 0.0]);
     assert_eq!(best["angles_deg"]["1-2"].as_array().unwrap().len(), 4);
     // the true robot in its home frame, computed independently from the truth file
-    let g = platform_model::load_robot(s(&truth)).unwrap().in_home_frame().unwrap();
+    let g = platform_model::load_robot(s(&truth))
+        .unwrap()
+        .in_home_frame()
+        .unwrap();
     for j in 1..6 {
         let a = vec3(&best["home_frame"]["base"][j]);
         let b = vec3(&best["home_frame"]["platform"][j]);
@@ -111,7 +177,12 @@ fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
             assert!((b[c] - g.platform[j][c]).abs() < 1e-6, "b{} {c}", j + 1);
         }
     }
-    for (a, t) in best["angles_deg"]["1-3"].as_array().unwrap().iter().zip([-55.0, -20.0, 25.0, 60.0]) {
+    for (a, t) in best["angles_deg"]["1-3"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip([-55.0, -20.0, 25.0, 60.0])
+    {
         assert!((a.as_f64().unwrap() - t).abs() < 1e-7);
     }
     assert!(v["exact_fit_alternatives"].as_u64().unwrap() >= 63);
@@ -132,10 +203,31 @@ fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
 fn calibrate_report_names_the_best_and_the_alternatives() {
     let dir = tempfile::tempdir().unwrap();
     let (truth, nominal) = robot_files(dir.path(), 2.0);
-    let p = protocol(dir.path(), "{ kind = \"uniform\", amplitude = 0.001 }", "[-55, -20, 25, 60]", None);
+    let p = protocol(
+        dir.path(),
+        "{ kind = \"uniform\", amplitude = 0.001 }",
+        "[-55, -20, 25, 60]",
+        None,
+    );
     let m = dir.path().join("m.toml");
-    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
-    let text = ok(&gough_calib(&["calibrate", "--nominal", s(&nominal), "--measurements", s(&m), "--noise-amplitude", "0.001"]));
+    ok(&gough_calib(&[
+        "simulate",
+        "--robot",
+        s(&truth),
+        "--protocol",
+        s(&p),
+        "-o",
+        s(&m),
+    ]));
+    let text = ok(&gough_calib(&[
+        "calibrate",
+        "--nominal",
+        s(&nominal),
+        "--measurements",
+        s(&m),
+        "--noise-amplitude",
+        "0.001",
+    ]));
     assert!(text.contains("best candidate"), "{text}");
     assert!(text.contains("not identified"));
     assert!(text.contains("distinct solutions"));
@@ -146,10 +238,29 @@ fn calibrate_report_names_the_best_and_the_alternatives() {
 fn roots_json_lists_eight_roots_per_pair_with_the_true_angles() {
     let dir = tempfile::tempdir().unwrap();
     let (truth, _) = robot_files(dir.path(), 0.0);
-    let p = protocol(dir.path(), "{ kind = \"none\" }", "[-50, -15, 20, 70]", None);
+    let p = protocol(
+        dir.path(),
+        "{ kind = \"none\" }",
+        "[-50, -15, 20, 70]",
+        None,
+    );
     let m = dir.path().join("m.toml");
-    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
-    let v: Value = serde_json::from_str(&ok(&gough_calib(&["roots", "--measurements", s(&m), "--json"]))).unwrap();
+    ok(&gough_calib(&[
+        "simulate",
+        "--robot",
+        s(&truth),
+        "--protocol",
+        s(&p),
+        "-o",
+        s(&m),
+    ]));
+    let v: Value = serde_json::from_str(&ok(&gough_calib(&[
+        "roots",
+        "--measurements",
+        s(&m),
+        "--json",
+    ])))
+    .unwrap();
     let pairs = v["pairs"].as_array().unwrap();
     assert_eq!(pairs.len(), 4);
     for pair in pairs {
@@ -159,28 +270,63 @@ fn roots_json_lists_eight_roots_per_pair_with_the_true_angles() {
         assert_eq!(count("spurious"), 6);
         assert_eq!(count("candidate"), 2);
         let found = roots.iter().filter(|r| r["kind"] == "candidate").any(|r| {
-            let a: Vec<f64> = r["angles_deg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let a: Vec<f64> = r["angles_deg"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
             let t = [-50.0, -15.0, 20.0, 70.0];
-            a.iter().zip(t).all(|(x, y)| (x - y).abs() < 1e-7) || a.iter().zip(t).all(|(x, y)| (x + y).abs() < 1e-7)
+            a.iter().zip(t).all(|(x, y)| (x - y).abs() < 1e-7)
+                || a.iter().zip(t).all(|(x, y)| (x + y).abs() < 1e-7)
         });
         assert!(found, "true angles (or their mirror) among the candidates");
-        assert!(roots.iter().all(|r| r["t1"]["re"].is_f64() && r["t1"]["im"].is_f64()));
+        assert!(
+            roots
+                .iter()
+                .all(|r| r["t1"]["re"].is_f64() && r["t1"]["im"].is_f64())
+        );
     }
     let table = ok(&gough_calib(&["roots", "--measurements", s(&m)]));
-    assert!(table.contains("home pose") && table.contains("cyclic point") && table.contains("candidate"));
+    assert!(
+        table.contains("home pose")
+            && table.contains("cyclic point")
+            && table.contains("candidate")
+    );
 }
 
 #[test]
 fn three_poses_per_pair_are_refused_by_roots_and_calibrate() {
     let dir = tempfile::tempdir().unwrap();
     let (truth, nominal) = robot_files(dir.path(), 1.0);
-    let p = protocol(dir.path(), "{ kind = \"none\" }", "[-50, -15, 20, 70]", Some("[-40, 10, 50]"));
+    let p = protocol(
+        dir.path(),
+        "{ kind = \"none\" }",
+        "[-50, -15, 20, 70]",
+        Some("[-40, 10, 50]"),
+    );
     let m = dir.path().join("m.toml");
-    ok(&gough_calib(&["simulate", "--robot", s(&truth), "--protocol", s(&p), "-o", s(&m)]));
+    ok(&gough_calib(&[
+        "simulate",
+        "--robot",
+        s(&truth),
+        "--protocol",
+        s(&p),
+        "-o",
+        s(&m),
+    ]));
     let out = dir.path().join("out.toml");
     for args in [
         vec!["roots", "--measurements", s(&m)],
-        vec!["calibrate", "--nominal", s(&nominal), "--measurements", s(&m), "-o", s(&out)],
+        vec![
+            "calibrate",
+            "--nominal",
+            s(&nominal),
+            "--measurements",
+            s(&m),
+            "-o",
+            s(&out),
+        ],
     ] {
         let o = gough_calib(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
@@ -196,7 +342,14 @@ fn plan_json_feeds_simulate_and_calibrate() {
     let dir = tempfile::tempdir().unwrap();
     let proto = dir.path().join("plan.toml");
     let text = ok(&gough_calib(&[
-        "plan", "--nominal", "builtin:nategh-agheli-2009", "--stroke", "520,700", "--json", "-o", s(&proto),
+        "plan",
+        "--nominal",
+        "builtin:nategh-agheli-2009",
+        "--stroke",
+        "520,700",
+        "--json",
+        "-o",
+        s(&proto),
     ]));
     let v: Value = serde_json::from_str(&text).unwrap();
     let pairs = v["pairs"].as_array().unwrap();
@@ -205,25 +358,57 @@ fn plan_json_feeds_simulate_and_calibrate() {
         assert_eq!(p["angles_deg"].as_array().unwrap().len(), 4);
         assert_eq!(p["lengths_mm"].as_array().unwrap().len(), 4);
         let driven = p["driven"].as_u64().unwrap();
-        assert!((1..=6).contains(&driven) && !p["clamped"].as_array().unwrap().iter().any(|c| c.as_u64() == Some(driven)));
+        assert!(
+            (1..=6).contains(&driven)
+                && !p["clamped"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .any(|c| c.as_u64() == Some(driven))
+        );
         for l in p["lengths_mm"].as_array().unwrap() {
             let l = l.as_f64().unwrap();
-            assert!((520.0..=700.0).contains(&l), "commanded length {l} within the stroke");
+            assert!(
+                (520.0..=700.0).contains(&l),
+                "commanded length {l} within the stroke"
+            );
         }
     }
     assert!(v["predicted_std_mm"]["rms_base"].as_f64().unwrap() > 0.0);
     let m = dir.path().join("m.toml");
-    ok(&gough_calib(&["simulate", "--robot", "builtin:nategh-agheli-2009-measured", "--protocol", s(&proto), "-o", s(&m)]));
-    ok(&gough_calib(&["calibrate", "--nominal", "builtin:nategh-agheli-2009", "--measurements", s(&m)]));
+    ok(&gough_calib(&[
+        "simulate",
+        "--robot",
+        "builtin:nategh-agheli-2009-measured",
+        "--protocol",
+        s(&proto),
+        "-o",
+        s(&m),
+    ]));
+    ok(&gough_calib(&[
+        "calibrate",
+        "--nominal",
+        "builtin:nategh-agheli-2009",
+        "--measurements",
+        s(&m),
+    ]));
 }
 
 #[test]
 fn demo_prints_the_paper_table() {
     let text = ok(&gough_calib(&["demo", "--trials", "10"]));
-    for needle in ["0.191", "0.035", "1.2e-10", "Cramér–Rao", "Left-Hand", "no published geometry"] {
+    for needle in [
+        "0.191",
+        "0.035",
+        "1.2e-10",
+        "Cramér–Rao",
+        "Left-Hand",
+        "no published geometry",
+    ] {
         assert!(text.contains(needle), "demo output lacks {needle}: {text}");
     }
-    let v: Value = serde_json::from_str(&ok(&gough_calib(&["demo", "--trials", "4", "--json"]))).unwrap();
+    let v: Value =
+        serde_json::from_str(&ok(&gough_calib(&["demo", "--trials", "4", "--json"]))).unwrap();
     assert!(v["noise_free"]["rms_base"].as_f64().unwrap() < 1e-8);
     assert!(v["cramer_rao"]["rms_base"].as_f64().unwrap() > 0.0);
 }

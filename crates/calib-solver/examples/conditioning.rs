@@ -18,11 +18,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let g = Geometry::new("symmetric-300-150", base, platform, *g.home())?;
     let sigma = 0.001 / 3f64.sqrt();
-    println!("{:>8} {:>14} {:>14}", "±R (deg)", "σ base (mm)", "σ platform (mm)");
+    println!(
+        "{:>8} {:>14} {:>14}",
+        "±R (deg)", "σ base (mm)", "σ platform (mm)"
+    );
     for r in [10.0, 20.0, 30.0, 45.0, 60.0] {
         let p = paper_protocol(&[-r, -r / 3.0, r / 3.0, r], Noise::None, 0);
         let crb = cramer_rao(&g, &p, sigma)?;
-        println!("{:>8.0} {:>14.4} {:>14.4}", r, crb.rms_base(), crb.rms_platform());
+        println!(
+            "{:>8.0} {:>14.4} {:>14.4}",
+            r,
+            crb.rms_base(),
+            crb.rms_platform()
+        );
     }
     Ok(())
 }

@@ -13,7 +13,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let truth = builtin("nategh-agheli-2009-measured")?;
     let nominal = builtin("nategh-agheli-2009")?;
-    let noise = if amplitude > 0.0 { Noise::Uniform { amplitude } } else { Noise::None };
+    let noise = if amplitude > 0.0 {
+        Noise::Uniform { amplitude }
+    } else {
+        Noise::None
+    };
     let protocol = paper_protocol(&[-60.0, -25.0, 30.0, 65.0], noise, seed);
     let sim = simulate(&truth, &protocol)?;
 
@@ -21,8 +25,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let best = cal.best();
     let t = truth.in_home_frame()?;
     let (eb, ep, max) = point_errors(&best.geometry, &t, cal.model.identified_legs());
-    println!("noise ±{amplitude} mm, seed {seed}: {} candidates, {} tie with the best", cal.candidates.len(), cal.ties());
-    println!("best: rms residual {:.3e} mm, {:.1} mm from the nominal", best.rms, best.distance_to_nominal);
+    println!(
+        "noise ±{amplitude} mm, seed {seed}: {} candidates, {} tie with the best",
+        cal.candidates.len(),
+        cal.ties()
+    );
+    println!(
+        "best: rms residual {:.3e} mm, {:.1} mm from the nominal",
+        best.rms, best.distance_to_nominal
+    );
     println!("error vs truth: RMS base {eb:.3e} mm, RMS platform {ep:.3e} mm, max {max:.3e} mm");
     if amplitude > 0.0 {
         let crb = cramer_rao(&truth, &protocol, amplitude / 3f64.sqrt())?;

@@ -413,7 +413,11 @@ pub fn calibrate(
             let mirror_pairs = stage1_results.iter().all(|s| {
                 let c = s.candidates();
                 c.len() == 2
-                    && c[0].angles.iter().zip(&c[1].angles).all(|(a, b)| (a + b).abs() <= 1e-9 * (1.0 + a.abs()))
+                    && c[0]
+                        .angles
+                        .iter()
+                        .zip(&c[1].angles)
+                        .all(|(a, b)| (a + b).abs() <= 1e-9 * (1.0 + a.abs()))
             });
             let mut choice = vec![0usize; counts.len()];
             for _ in 0..total.min(4096) {
@@ -427,7 +431,10 @@ pub fn calibrate(
                 // other's, with the same residual
                 let complement: Vec<usize> = choice.iter().map(|c| 1 - c.min(&1)).collect();
                 let mirrored = if mirror_pairs {
-                    branches.iter().find(|b: &&BranchReport| b.choice == complement).map(|b| b.stage2.mirrored())
+                    branches
+                        .iter()
+                        .find(|b: &&BranchReport| b.choice == complement)
+                        .map(|b| b.stage2.mirrored())
                 } else {
                     None
                 };

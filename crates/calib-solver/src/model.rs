@@ -24,7 +24,11 @@ pub struct SparseRow {
 
 impl Default for SparseRow {
     fn default() -> Self {
-        SparseRow { entries: [(0, 0.0); 12], len: 0, angle: None }
+        SparseRow {
+            entries: [(0, 0.0); 12],
+            len: 0,
+            angle: None,
+        }
     }
 }
 

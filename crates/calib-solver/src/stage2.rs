@@ -105,7 +105,11 @@ impl System<'_> {
     /// The X and Y rows of leg j (two per pair that leaves it free) and their right-hand sides.
     /// At most 5 pairs (1,k) exist, so at most 10 rows: fixed arrays, no allocation.
     fn rows(&self, v: &[Vector3<f64>; 6], j: usize) -> Rows {
-        let mut out = Rows { a: [Vector3::zeros(); MAX_ROWS], y: [0.0; MAX_ROWS], n: 0 };
+        let mut out = Rows {
+            a: [Vector3::zeros(); MAX_ROWS],
+            y: [0.0; MAX_ROWS],
+            n: 0,
+        };
         for p in self.pairs {
             if let Some(c) = p.free.iter().position(|&f| f == j) {
                 if out.n + 2 > MAX_ROWS {
@@ -207,7 +211,8 @@ impl System<'_> {
             .sum();
         let mut jac = nalgebra::OMatrix::<f64, Dyn, U7>::zeros(n_rows);
         let mut r0 = 0;
-        let derivs: [Vec<(usize, Vector3<f64>)>; 6] = std::array::from_fn(|j| Self::dir_derivatives(p, j));
+        let derivs: [Vec<(usize, Vector3<f64>)>; 6] =
+            std::array::from_fn(|j| Self::dir_derivatives(p, j));
         for j in 1..6 {
             let rw = self.rows(&v, j);
             let (rows, rhs) = (&rw.a[..rw.n], &rw.y[..rw.n]);
@@ -323,11 +328,11 @@ pub fn radial_roots(u: &Vector3<f64>, v: &Vector3<f64>, home_length: f64) -> Opt
     Some([s1.sqrt(), s2.sqrt()])
 }
 
-/// Evaluation budget of stage 2 (the crate's `patience`: at most 5·(7+1) = 40 residual
+/// Evaluation budget of stage 2 (the crate's `patience`: at most 3·(7+1) = 24 residual
 /// evaluations). A consistent branch converges in under 10 from the nominal; an inconsistent one
 /// (wrong mirror choice for some pair) has no exact solution and is handed to stage 3 wherever its
 /// budget ends, since stage 3 decides on the raw lengths.
-const STAGE2_PATIENCE: usize = 5;
+const STAGE2_PATIENCE: usize = 3;
 
 /// Stage 2 from the nominal directions.
 ///

@@ -346,8 +346,15 @@ pub fn write_report(
         writeln!(out, "  angles {} (deg): {}", pair.label(), deg.join(" "))?;
     }
     writeln!(out)?;
-    writeln!(out, "distinct solutions (each with up to 63 exact images: the mirror z→−z and the radial duals):")?;
-    writeln!(out, "  {:>4}  {:>11}  {:>12}  {:<7}  origin", "rank", "rms (mm)", "to nominal", "fits")?;
+    writeln!(
+        out,
+        "distinct solutions (each with up to 63 exact images: the mirror z→−z and the radial duals):"
+    )?;
+    writeln!(
+        out,
+        "  {:>4}  {:>11}  {:>12}  {:<7}  origin",
+        "rank", "rms (mm)", "to nominal", "fits"
+    )?;
     let mut solutions = cal.solutions.clone();
     solutions.sort_unstable();
     for &i in solutions.iter().take(2 * config.show.max(1)) {
@@ -372,7 +379,14 @@ pub fn write_report(
     if !images.is_empty() {
         writeln!(out, "nearest exact images:")?;
         for (i, c) in images {
-            writeln!(out, "  {:>4}  {:>11.3e}  {:>9.1} mm  {}", i + 1, c.rms, c.distance_to_nominal, origin_text(cal, &c.origin))?;
+            writeln!(
+                out,
+                "  {:>4}  {:>11.3e}  {:>9.1} mm  {}",
+                i + 1,
+                c.rms,
+                c.distance_to_nominal,
+                origin_text(cal, &c.origin)
+            )?;
         }
     }
     Ok(())
