@@ -39,6 +39,22 @@ pub enum Command {
     Demo(DemoArgs),
     /// Monte-Carlo accuracy study over noise levels: CSV of every trial and an SVG plot.
     Study(StudyArgs),
+    /// Compare two robots point by point in their home frames (shape only).
+    Compare(CompareArgs),
+}
+
+/// Arguments of `gough-calib compare`.
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    /// The robot to compare: a robot file or `builtin:NAME`.
+    #[arg(long, value_name = "ROBOT")]
+    pub robot: String,
+    /// The reference robot.
+    #[arg(long, value_name = "ROBOT")]
+    pub reference: String,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arguments of `gough-calib plan`.

@@ -652,7 +652,7 @@ pub fn calibrate(
     }
     let points = identified.iter().filter(|x| **x).count() + 5;
     let predicted = sigma * (geometry_variance(&model, &sorted[0].params) / points as f64).sqrt();
-    if !(predicted <= opts.max_std_mm) {
+    if predicted.is_nan() || predicted > opts.max_std_mm {
         return Err(SolveError::NoSolution {
             reason: format!(
                 "the data do not determine the robot usefully: the predicted RMS error of the attachment points is {predicted:.3} mm (limit {} mm) at σ = {sigma:.2e} mm; the pose angles are probably too small (the error grows roughly like 1/θ⁴): spread the poses wider (see `gough-calib plan`)",

@@ -78,6 +78,9 @@ const ROBOT_KEYS: &[(&str, Keys)] = &[
         Keys::Table(&[("position", Keys::Value), ("rotation", Keys::Value)]),
     ),
     ("limits", Keys::Table(&[("leg_length", Keys::Value)])),
+    // written by `gough-calib calibrate -o`: points the calibration did not identify (kept from
+    // the nominal), e.g. ["base[0]"]; informative, not interpreted
+    ("not_identified", Keys::Value),
 ];
 
 const MEASUREMENT_KEYS: &[(&str, Keys)] = &[

@@ -8,6 +8,7 @@ use crate::args::Command;
 use crate::error::CliError;
 
 pub mod calibrate;
+pub mod compare;
 pub mod demo;
 pub mod plan;
 pub mod robots;
@@ -25,5 +26,6 @@ pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> 
         Command::Plan(args) => plan::run(args, out),
         Command::Demo(args) => demo::run(args, out),
         Command::Study(args) => study::run(args, out),
+        Command::Compare(args) => compare::run(args, out),
     }
 }

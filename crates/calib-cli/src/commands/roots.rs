@@ -147,8 +147,8 @@ pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<
         )?;
         writeln!(
             out,
-            "  {:<28} {:>4}  {:<10} {}",
-            "t1", "mult", "kind", "angles (deg) / residual (mm²)"
+            "  {:<28} {:>4}  {:<10} angles (deg) / residual (mm²)",
+            "t1", "mult", "kind"
         )?;
         for r in &s.roots {
             let t = if r.t1.im == 0.0 {
