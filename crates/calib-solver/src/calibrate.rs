@@ -22,10 +22,11 @@ pub struct CalibrationOptions {
     /// Known standard deviation of one length measurement (mm); if `None` it is estimated from the
     /// best candidate's residual, `σ² = SSR/(m − n)`.
     pub sigma: Option<f64>,
-    /// Candidates whose RMS residual is within `tie_factor · best + tie_floor_mm` of the best tie
-    /// with it and are ranked by distance to the nominal. Default 1.5: well inside the spread of the
-    /// RMS of a correct fit under noise, well below what a wrong branch leaves.
-    pub tie_factor: f64,
+    /// Ties: a candidate whose sum of squared residuals exceeds the best one's by less than
+    /// `tie_sigmas²·σ̂²` (σ̂² = SSR_best/(m − n), a likelihood-ratio test at that many standard
+    /// deviations) fits the data as well as the best, and ties are ranked by distance to the
+    /// nominal. Default 3: a genuinely worse local minimum leaves far more; noise alone, less.
+    pub tie_sigmas: f64,
     /// Absolute part of the tie rule (mm). Default 1e-7 mm: noise-free fits reach 1e-12 mm.
     pub tie_floor_mm: f64,
     /// A fit whose RMS residual exceeds this (mm) is not a solution of the data. Default 0.1 mm, or
@@ -48,7 +49,7 @@ impl Default for CalibrationOptions {
             stage1: Stage1Options::default(),
             stage3: Stage3Options::default(),
             sigma: None,
-            tie_factor: 1.5,
+            tie_sigmas: 3.0,
             tie_floor_mm: 1e-7,
             max_rms_mm: 0.1,
             symmetric_images: true,
@@ -603,7 +604,10 @@ pub fn calibrate(
         .iter()
         .map(|c| c.rms)
         .fold(f64::INFINITY, f64::min);
-    let tie = opts.tie_factor * best_rms + opts.tie_floor_mm;
+    let dof_f = (model.n_residuals().saturating_sub(model.n_params())).max(1) as f64;
+    // rms² · m = SSR: SSR_i ≤ SSR_best (1 + k²/dof)
+    let tie =
+        best_rms * (1.0 + opts.tie_sigmas * opts.tie_sigmas / dof_f).sqrt() + opts.tie_floor_mm;
     for c in &mut candidates {
         c.ties_best = c.rms <= tie;
     }

@@ -73,7 +73,7 @@ pub struct Refinement {
 pub struct Stage3Options {
     /// Evaluation limit factor for [`refine_dense`] (the crate's `patience`). Default 4.
     pub patience: usize,
-    /// Iteration limit of [`refine`]. Default 100.
+    /// Iteration limit of [`refine`]. Default 400 (ill-conditioned valleys at small angles converge slowly).
     pub max_iterations: usize,
     /// [`refine`] stops when a step changes the cost by less than this relative amount or the
     /// parameters by less than `xtol` relative. Default 1e-10: each residual is a difference of
@@ -92,7 +92,7 @@ impl Default for Stage3Options {
     fn default() -> Self {
         Stage3Options {
             patience: 4,
-            max_iterations: 100,
+            max_iterations: 400,
             ftol: 1e-10,
             xtol: 1e-12,
             stall_above_rms: f64::INFINITY,
