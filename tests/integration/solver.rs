@@ -31,16 +31,7 @@ pub fn perturbed(g: &Geometry, mm: f64, seed: u64) -> Geometry {
 
 /// The paper's protocol: pairs (1,2)..(1,5) with the same four angles (degrees).
 pub fn paper_protocol(angles_deg: [f64; 4], noise: Noise, seed: u64) -> Protocol {
-    Protocol {
-        noise,
-        seed,
-        pairs: (2..=5)
-            .map(|k| ProtocolPair {
-                pair: ClampedPair::new(1, k).unwrap(),
-                motion: Motion::Angles(angles_deg.iter().map(|a| a.to_radians()).collect()),
-            })
-            .collect(),
-    }
+    calib_solver::paper_protocol(&angles_deg, noise, seed)
 }
 
 fn measured() -> (Geometry, Geometry) {

@@ -377,22 +377,9 @@ pub fn calibrate(
                         warnings.push(SolveError::NoRealCandidate { p, k, tau_sq }.to_string());
                         ok = false;
                     }
-                    let agree = stage1_linear(&m.home, pm).ok().map(|lin| {
-                        s.candidates()
-                            .iter()
-                            .map(|c| {
-                                lin.iter()
-                                    .map(|l| {
-                                        l.angles
-                                            .iter()
-                                            .zip(&c.angles)
-                                            .map(|(a, b)| platform_model::wrap(a - b).abs())
-                                            .fold(0.0, f64::max)
-                                    })
-                                    .fold(f64::INFINITY, f64::min)
-                            })
-                            .fold(0.0, f64::max)
-                    });
+                    let agree = stage1_linear(&m.home, pm)
+                        .ok()
+                        .and_then(|lin| s.agreement_with(&lin));
                     linear_agreement.push(agree);
                     stage1_results.push(s);
                 }

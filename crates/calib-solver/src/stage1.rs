@@ -111,6 +111,26 @@ impl PairStage1 {
             .filter_map(|r| r.solution.as_ref())
             .collect()
     }
+
+    /// How well the closed-form route agrees: over the candidates, the largest angle difference
+    /// (radians) to the nearer of the two closed-form solutions; `None` without candidates.
+    pub fn agreement_with(&self, closed_form: &[PairSolution; 2]) -> Option<f64> {
+        self.candidates()
+            .iter()
+            .map(|c| {
+                closed_form
+                    .iter()
+                    .map(|l| {
+                        l.angles
+                            .iter()
+                            .zip(&c.angles)
+                            .map(|(a, b)| platform_model::wrap(a - b).abs())
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .reduce(f64::max)
+    }
 }
 
 /// Options of stage 1.

@@ -31,23 +31,9 @@ pub fn all_pairs(m: &Measurements, path: &str) -> Result<Vec<PairRoots>, CliErro
                 source: e,
             }
         })?;
-        let closed_form_agreement = stage1_linear(&m.home, pm).ok().and_then(|lin| {
-            stage1
-                .candidates()
-                .iter()
-                .map(|c| {
-                    lin.iter()
-                        .map(|l| {
-                            l.angles
-                                .iter()
-                                .zip(&c.angles)
-                                .map(|(a, b)| platform_model::wrap(a - b).abs())
-                                .fold(0.0, f64::max)
-                        })
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .reduce(f64::max)
-        });
+        let closed_form_agreement = stage1_linear(&m.home, pm)
+            .ok()
+            .and_then(|lin| stage1.agreement_with(&lin));
         out.push(PairRoots {
             stage1,
             closed_form_agreement,
