@@ -328,11 +328,11 @@ pub fn radial_roots(u: &Vector3<f64>, v: &Vector3<f64>, home_length: f64) -> Opt
     Some([s1.sqrt(), s2.sqrt()])
 }
 
-/// Evaluation budget of stage 2 (the crate's `patience`: at most 3·(7+1) = 24 residual
+/// Evaluation budget of stage 2 (the crate's `patience`: at most 2·(7+1) = 16 residual
 /// evaluations). A consistent branch converges in under 10 from the nominal; an inconsistent one
 /// (wrong mirror choice for some pair) has no exact solution and is handed to stage 3 wherever its
 /// budget ends, since stage 3 decides on the raw lengths.
-const STAGE2_PATIENCE: usize = 3;
+const STAGE2_PATIENCE: usize = 2;
 
 /// Stage 2 from the nominal directions.
 ///

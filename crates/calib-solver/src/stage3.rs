@@ -47,7 +47,8 @@ pub enum Termination {
     /// Hit the evaluation limit.
     MaxEvaluations,
     /// Progress stalled far from any fit of the data (RMS above the stall threshold and less than
-    /// 10 % cost decrease over 6 steps): a wrong branch's basin, kept and ranked as it is.
+    /// 10 % cost decrease over 6 steps, or still above it after 30 accepted steps): a wrong
+    /// branch's basin, kept and ranked as it is.
     Stalled,
     /// Numerical failure (NaN, singular Jacobian at machine precision, …).
     Failed(String),
@@ -83,7 +84,7 @@ pub struct Stage3Options {
     /// Relative step tolerance of [`refine`]. Default 1e-12.
     pub xtol: f64,
     /// [`refine`] gives up on a start whose RMS residual stays above this (mm) while the cost
-    /// decreases by less than 10 % over 6 accepted steps. Default ∞ (never); the calibration
+    /// decreases by less than 10 % over 6 accepted steps, or after 30 accepted steps. Default ∞ (never); the calibration
     /// sets it to its "not a fit" threshold, so that wrong branches cost little.
     pub stall_above_rms: f64,
 }
@@ -129,12 +130,14 @@ pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) ->
     let m = r.len() as f64;
     let mut history: Vec<f64> = vec![cost];
     'outer: for _ in 0..opts.max_iterations {
-        if history.len() > 6 {
-            let old = history[history.len() - 7];
-            if cost > 0.9 * old && (cost / m).sqrt() > opts.stall_above_rms {
-                termination = Termination::Stalled;
-                break;
-            }
+        let far = (cost / m).sqrt() > opts.stall_above_rms;
+        // far from any fit: no progress over 6 steps, or still far after 30
+        if far
+            && (history.len() > 30
+                || (history.len() > 6 && cost > 0.9 * history[history.len() - 7]))
+        {
+            termination = Termination::Stalled;
+            break;
         }
         // normal equations from the sparse rows: A = J_gᵀJ_g, B = J_gᵀJ_θ, D = diag(J_θᵀJ_θ)
         let np = n - ng;
