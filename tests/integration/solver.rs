@@ -441,3 +441,83 @@ fn a_plan_achieves_the_accuracy_it_predicts() {
         "platform: achieved {rp} vs predicted {pp}"
     );
 }
+
+#[test]
+fn fifth_pair_and_more_poses() {
+    // pairs (1,2)..(1,6), the paper's suggestion for noise, and 5 or 6 poses in some pairs
+    let (truth, nominal) = measured();
+    let mut p = calib_solver::paper_protocol(&[-60.0, -25.0, 30.0, 65.0], Noise::None, 0);
+    p.pairs.push(platform_model::ProtocolPair {
+        pair: ClampedPair::new(1, 6).unwrap(),
+        motion: Motion::Angles(
+            [-55.0f64, -30.0, -10.0, 20.0, 50.0]
+                .iter()
+                .map(|a| a.to_radians())
+                .collect(),
+        ),
+    });
+    p.pairs[1].motion = Motion::Angles(
+        [-62.0f64, -40.0, -20.0, 15.0, 35.0, 58.0]
+            .iter()
+            .map(|a| a.to_radians())
+            .collect(),
+    );
+    let sim = simulate(&truth, &p).unwrap();
+    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    assert_eq!(cal.model.n_params(), 27 + 4 + 6 + 4 + 4 + 5);
+    let (_, _, mx) = point_errors(
+        &cal.best().geometry,
+        &truth.in_home_frame().unwrap(),
+        cal.model.identified_legs(),
+    );
+    assert!(mx < 1e-8, "{mx}");
+    // a fifth pair lowers the bound at the same noise
+    let sigma = 0.001 / 3f64.sqrt();
+    let four = calib_solver::cramer_rao(
+        &truth,
+        &calib_solver::paper_protocol(&[-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
+        sigma,
+    )
+    .unwrap();
+    let five = calib_solver::cramer_rao(&truth, &p, sigma).unwrap();
+    assert!(five.rms_base() < four.rms_base());
+}
+
+#[test]
+fn coplanar_platform_is_calibrated() {
+    // the nominal Nategh–Agheli robot has every joint coplanar (method.md §3: the paper's stage 2
+    // becomes under-constrained); used as the truth, from a nominal a few mm off, it is recovered
+    let (_, design) = measured();
+    let nominal = perturbed(&design, 2.0, 11);
+    let sim = simulate(
+        &design,
+        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
+    )
+    .unwrap();
+    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    let (_, _, mx) = point_errors(
+        &cal.best().geometry,
+        &design.in_home_frame().unwrap(),
+        cal.model.identified_legs(),
+    );
+    assert!(mx < 1e-7, "{mx}");
+}
+
+#[test]
+fn symmetric_coplanar_hexapod_is_calibrated() {
+    // a perfectly symmetric, coplanar hexapod is the hardest case: some equations coincide
+    let g = platform_model::SymmetricHexapod::default().build().unwrap();
+    let nominal = perturbed(&g, 2.0, 5);
+    let sim = simulate(
+        &g,
+        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
+    )
+    .unwrap();
+    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    let (_, _, mx) = point_errors(
+        &cal.best().geometry,
+        &g.in_home_frame().unwrap(),
+        cal.model.identified_legs(),
+    );
+    assert!(mx < 1e-6, "{mx}");
+}

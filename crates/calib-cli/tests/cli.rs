@@ -634,15 +634,38 @@ fn every_bad_input_in_the_corpus_fails_cleanly_with_its_message() {
         let before = fs::read(&path).unwrap();
         let out = dir.path().join(format!("{name}.out.toml"));
         let o = match entry.kind.as_str() {
-            "robot" => gough_calib(&[
-                "simulate",
-                "--robot",
-                s(&path),
-                "--protocol",
-                s(&good_protocol),
-                "-o",
-                s(&out),
-            ]),
+            "robot" => {
+                // the same file as the nominal of a calibration: same status, same message
+                let good_measurements = data.join("good/measurements.toml");
+                let cal_out = dir.path().join(format!("{name}.calibrated.toml"));
+                let c = gough_calib(&[
+                    "calibrate",
+                    "--nominal",
+                    s(&path),
+                    "--measurements",
+                    s(&good_measurements),
+                    "-o",
+                    s(&cal_out),
+                ]);
+                let err = assert_fails(&c, entry.exit);
+                assert!(
+                    err.contains(&entry.fragment) && err.contains(name),
+                    "{name} as nominal: {err}"
+                );
+                assert!(
+                    !cal_out.exists(),
+                    "{name}: calibrate wrote its output on failure"
+                );
+                gough_calib(&[
+                    "simulate",
+                    "--robot",
+                    s(&path),
+                    "--protocol",
+                    s(&good_protocol),
+                    "-o",
+                    s(&out),
+                ])
+            }
             "protocol" => {
                 let robot = entry
                     .robot
