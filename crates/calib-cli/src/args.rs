@@ -174,6 +174,9 @@ pub struct CalibrateArgs {
     /// How many alternative candidates the report lists.
     #[arg(long, value_name = "N", default_value_t = 5)]
     pub show: usize,
+    /// Refuse (exit 1) a calibration whose predicted RMS error of the points exceeds this (mm).
+    #[arg(long, value_name = "MM", default_value_t = 25.0)]
+    pub max_std: f64,
 }
 
 /// Arguments of `gough-calib roots`.

@@ -39,7 +39,8 @@ pub struct CalibrationOptions {
     pub dedup_mm: f64,
     /// A best candidate whose predicted RMS standard deviation over the identified points exceeds
     /// this (mm) is not a usable calibration (typically: pose angles too small, method.md §2).
-    /// Default 10 mm: worse than the design tolerances of any hexapod.
+    /// Default 25 mm: several times the design errors of any hexapod, so the calibration would
+    /// say nothing beyond the nominal (a ±10° plan predicts 50–300 mm, ±20° 5–20 mm).
     pub max_std_mm: f64,
 }
 
@@ -54,7 +55,7 @@ impl Default for CalibrationOptions {
             max_rms_mm: 0.1,
             symmetric_images: true,
             dedup_mm: 1e-3,
-            max_std_mm: 10.0,
+            max_std_mm: 25.0,
         }
     }
 }

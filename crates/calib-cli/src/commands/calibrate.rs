@@ -59,6 +59,12 @@ impl Config {
                 "the noise level must be a positive number of mm, got {s}"
             )));
         }
+        if args.max_std.is_nan() || args.max_std <= 0.0 {
+            return Err(CliError::Usage(format!(
+                "--max-std must be a positive number of mm, got {}",
+                args.max_std
+            )));
+        }
         if !args.clamp_tolerance.is_finite() || args.clamp_tolerance < 0.0 {
             return Err(CliError::Usage(format!(
                 "--clamp-tolerance must be >= 0, got {}",
@@ -76,6 +82,7 @@ impl Config {
             },
             options: CalibrationOptions {
                 sigma,
+                max_std_mm: args.max_std,
                 ..Default::default()
             },
             show: args.show,
