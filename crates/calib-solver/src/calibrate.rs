@@ -418,8 +418,9 @@ pub fn calibrate(
                 // a branch and its complement (every pair's mirror choice flipped) are exact
                 // mirror images (X unchanged, Y negated): stage 2 of one, mirrored z → −z, is the
                 // other's, with the same residual
-                let complement: Vec<usize> = choice.iter().map(|c| 1 - c.min(&1)).collect();
                 let mirrored = if mirror_pairs {
+                    // with two candidates per pair, choices are 0 or 1
+                    let complement: Vec<usize> = choice.iter().map(|c| 1 - c).collect();
                     branches
                         .iter()
                         .find(|b: &&BranchReport| b.choice == complement)
