@@ -26,7 +26,7 @@ pub fn to_json(p: &Plan, noise: f64) -> Value {
     json!({
         "noise_amplitude_mm": noise,
         "sigma_mm": p.sigma,
-        "pairs": p.pairs.iter().map(|pp| json!({
+        "pairs": p.pairs.iter().enumerate().map(|(i, pp)| json!({
             "clamped": pp.pair.legs(),
             "reachable_deg": [pp.reachable.lo.to_degrees(), pp.reachable.hi.to_degrees()],
             "limited_by_legs": [pp.reachable.lo_leg.map(|l| l + 1), pp.reachable.hi_leg.map(|l| l + 1)],
@@ -34,6 +34,7 @@ pub fn to_json(p: &Plan, noise: f64) -> Value {
             "driven": pp.driven + 1,
             "lengths_mm": pp.lengths,
             "monotonic": pp.monotonic,
+            "predicted_angle_std_deg": p.predicted.angles.get(i).map(|a| a.iter().map(|x| x.to_degrees()).collect::<Vec<_>>()),
         })).collect::<Vec<_>>(),
         "predicted_std_mm": {
             "base": p.predicted.base.iter().map(|b| b.as_ref().map_or(Value::Null, v3)).collect::<Vec<_>>(),
