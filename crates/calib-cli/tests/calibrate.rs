@@ -101,6 +101,30 @@ fn protocol(
     p
 }
 
+/// Writes the truth and nominal robot files and a protocol, simulates it with the binary, and
+/// returns (truth, nominal, measurements) paths.
+fn session(
+    dir: &Path,
+    nominal_error: f64,
+    noise: &str,
+    angles: &str,
+    third_pair: Option<&str>,
+) -> (std::path::PathBuf, std::path::PathBuf, std::path::PathBuf) {
+    let (truth, nominal) = robot_files(dir, nominal_error);
+    let p = protocol(dir, noise, angles, third_pair);
+    let m = dir.join("m.toml");
+    ok(&gough_calib(&[
+        "simulate",
+        "--robot",
+        s(&truth),
+        "--protocol",
+        s(&p),
+        "-o",
+        s(&m),
+    ]));
+    (truth, nominal, m)
+}
+
 fn vec3(v: &Value) -> [f64; 3] {
     let a = v.as_array().unwrap();
     [
@@ -113,23 +137,13 @@ fn vec3(v: &Value) -> [f64; 3] {
 #[test]
 fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
     let dir = tempfile::tempdir().unwrap();
-    let (truth, nominal) = robot_files(dir.path(), 3.0);
-    let p = protocol(
+    let (truth, nominal, m) = session(
         dir.path(),
+        3.0,
         "{ kind = \"none\" }",
         "[-55, -20, 25, 60]",
         None,
     );
-    let m = dir.path().join("m.toml");
-    ok(&gough_calib(&[
-        "simulate",
-        "--robot",
-        s(&truth),
-        "--protocol",
-        s(&p),
-        "-o",
-        s(&m),
-    ]));
     let out = dir.path().join("calibrated.toml");
     let text = ok(&gough_calib(&[
         "calibrate",
@@ -202,23 +216,13 @@ fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
 #[test]
 fn calibrate_report_names_the_best_and_the_alternatives() {
     let dir = tempfile::tempdir().unwrap();
-    let (truth, nominal) = robot_files(dir.path(), 2.0);
-    let p = protocol(
+    let (_, nominal, m) = session(
         dir.path(),
+        2.0,
         "{ kind = \"uniform\", amplitude = 0.001 }",
         "[-55, -20, 25, 60]",
         None,
     );
-    let m = dir.path().join("m.toml");
-    ok(&gough_calib(&[
-        "simulate",
-        "--robot",
-        s(&truth),
-        "--protocol",
-        s(&p),
-        "-o",
-        s(&m),
-    ]));
     let text = ok(&gough_calib(&[
         "calibrate",
         "--nominal",
@@ -237,23 +241,13 @@ fn calibrate_report_names_the_best_and_the_alternatives() {
 #[test]
 fn roots_json_lists_eight_roots_per_pair_with_the_true_angles() {
     let dir = tempfile::tempdir().unwrap();
-    let (truth, _) = robot_files(dir.path(), 0.0);
-    let p = protocol(
+    let (_, _, m) = session(
         dir.path(),
+        0.0,
         "{ kind = \"none\" }",
         "[-50, -15, 20, 70]",
         None,
     );
-    let m = dir.path().join("m.toml");
-    ok(&gough_calib(&[
-        "simulate",
-        "--robot",
-        s(&truth),
-        "--protocol",
-        s(&p),
-        "-o",
-        s(&m),
-    ]));
     let v: Value = serde_json::from_str(&ok(&gough_calib(&[
         "roots",
         "--measurements",
@@ -298,23 +292,13 @@ fn roots_json_lists_eight_roots_per_pair_with_the_true_angles() {
 #[test]
 fn three_poses_per_pair_are_refused_by_roots_and_calibrate() {
     let dir = tempfile::tempdir().unwrap();
-    let (truth, nominal) = robot_files(dir.path(), 1.0);
-    let p = protocol(
+    let (_, nominal, m) = session(
         dir.path(),
+        1.0,
         "{ kind = \"none\" }",
         "[-50, -15, 20, 70]",
         Some("[-40, 10, 50]"),
     );
-    let m = dir.path().join("m.toml");
-    ok(&gough_calib(&[
-        "simulate",
-        "--robot",
-        s(&truth),
-        "--protocol",
-        s(&p),
-        "-o",
-        s(&m),
-    ]));
     let out = dir.path().join("out.toml");
     for args in [
         vec!["roots", "--measurements", s(&m)],
