@@ -63,7 +63,9 @@
 //! - `bezoutian`: the Cayley–Bézout matrix, its determinant and all roots (stage 1).
 //! - `platform-model`: geometry, frames, measurements.
 //! - `nalgebra`: small dense linear algebra (SVDs of N×4 and 69×43 matrices).
-//! - `levenberg-marquardt`: the MINPACK-style trust-region LM of stages 2 and 3 (not hand-written).
+//! - `levenberg-marquardt`: the MINPACK-style trust-region LM of stage 2, and the dense reference
+//!   that stage 3's structured LM ([`refine`], a Schur complement of the angle block, 5–6× faster on
+//!   this problem) is tested against ([`refine_dense`]).
 //! - `num-complex`: complex roots; `serde`: serialisable kinds; `thiserror`: [`SolveError`].
 #![deny(missing_docs)]
 
