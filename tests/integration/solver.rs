@@ -41,6 +41,23 @@ fn measured() -> (Geometry, Geometry) {
     )
 }
 
+/// Noise-free paper protocol on `truth`, calibrated from `nominal`: the largest point error of the
+/// best candidate (mm, home frame).
+fn noise_free_max_error(truth: &Geometry, nominal: &Geometry) -> f64 {
+    let sim = simulate(
+        truth,
+        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
+    )
+    .unwrap();
+    let cal = calibrate(nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    point_errors(
+        &cal.best().geometry,
+        &truth.in_home_frame().unwrap(),
+        cal.model.identified_legs(),
+    )
+    .2
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, .. ProptestConfig::default() })]
 
@@ -488,18 +505,7 @@ fn coplanar_platform_is_calibrated() {
     // the nominal Nategh–Agheli robot has every joint coplanar (method.md §3: the paper's stage 2
     // becomes under-constrained); used as the truth, from a nominal a few mm off, it is recovered
     let (_, design) = measured();
-    let nominal = perturbed(&design, 2.0, 11);
-    let sim = simulate(
-        &design,
-        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
-    )
-    .unwrap();
-    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
-    let (_, _, mx) = point_errors(
-        &cal.best().geometry,
-        &design.in_home_frame().unwrap(),
-        cal.model.identified_legs(),
-    );
+    let mx = noise_free_max_error(&design, &perturbed(&design, 2.0, 11));
     assert!(mx < 1e-7, "{mx}");
 }
 
@@ -507,17 +513,6 @@ fn coplanar_platform_is_calibrated() {
 fn symmetric_coplanar_hexapod_is_calibrated() {
     // a perfectly symmetric, coplanar hexapod is the hardest case: some equations coincide
     let g = platform_model::SymmetricHexapod::default().build().unwrap();
-    let nominal = perturbed(&g, 2.0, 5);
-    let sim = simulate(
-        &g,
-        &paper_protocol([-60.0, -25.0, 30.0, 65.0], Noise::None, 0),
-    )
-    .unwrap();
-    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
-    let (_, _, mx) = point_errors(
-        &cal.best().geometry,
-        &g.in_home_frame().unwrap(),
-        cal.model.identified_legs(),
-    );
+    let mx = noise_free_max_error(&g, &perturbed(&g, 2.0, 5));
     assert!(mx < 1e-6, "{mx}");
 }
