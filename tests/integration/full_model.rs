@@ -358,3 +358,33 @@ fn five_poses_and_pairs_written_backwards() {
     // and the six-pair fixture is what the docs call the six-pair protocol
     assert_eq!(six_pairs().len(), 6);
 }
+
+/// The RMS distance to the nominal is taken over the identified points and the *estimated*
+/// offsets only: with lengths the offsets are copied from the nominal and must not dilute it
+/// (RSS² = RMS² · n with n = identified base points + 6 platform points (+ estimated offsets)).
+#[test]
+fn rms_distance_to_nominal_counts_only_estimated_parameters() {
+    let truth = platform_model::builtin("nategh-agheli-2009-measured").unwrap();
+    let nominal = platform_model::builtin("nategh-agheli-2009").unwrap();
+    assert!(nominal.offsets().is_some(), "the nominal carries offsets");
+    let opts = CalibrationOptions::default();
+    let lengths = Protocol::paper(&REFERENCE_ANGLES_DEG, Noise::None, 0);
+    let readings = six_pair_protocol(&REFERENCE_ANGLES_DEG, Noise::None, 0);
+    for (protocol, estimated) in [(&lengths, 0usize), (&readings, 6)] {
+        let m = simulate(&truth, protocol).unwrap().measurements;
+        let model = LengthModel::new(&m);
+        assert_eq!(model.offset_legs().len(), estimated);
+        let cal = calibrate(&nominal, &m, &opts).unwrap();
+        let n = (model.identified_legs().len() + 6 + estimated) as f64;
+        for c in &cal.candidates {
+            let rss = c.rms_distance_to_nominal * n.sqrt();
+            assert!(
+                (rss - c.distance_to_nominal).abs() <= 1e-9 * c.distance_to_nominal.max(1.0),
+                "{} points and offsets: RMS {} · √n = {rss} vs RSS {}",
+                n,
+                c.rms_distance_to_nominal,
+                c.distance_to_nominal
+            );
+        }
+    }
+}

@@ -83,7 +83,7 @@ pub struct PlanArgs {
         value_delimiter = ','
     )]
     pub stroke: Option<Vec<f64>>,
-    /// Without a stroke, keep angles within ±this (degrees).
+    /// Keep pose angles within ±this (degrees): the only limit without a stroke, a cap with one.
     #[arg(
         long,
         allow_negative_numbers = true,

@@ -272,6 +272,11 @@ fn demo_prints_the_paper_table() {
     assert!(f["noise_free"]["offsets"].as_f64().unwrap() < 1e-8);
     assert!(f["cramer_rao"]["offsets"].as_f64().unwrap() > 0.0);
     assert!(f["offsets_taken_as_nominal"]["base"].as_f64().unwrap() > 1.0);
+    // the pose accuracy bought: the calibrated model positions at least ten times better
+    let models = v["pose_accuracy"]["models"].as_array().unwrap();
+    assert_eq!(models.len(), 2);
+    let rms = |m: &Value| m["position_error_mm"]["rms"].as_f64().unwrap();
+    assert!(rms(&models[1]) * 10.0 < rms(&models[0]), "{models:?}");
 }
 
 #[test]

@@ -328,6 +328,24 @@ fn outputs_never_replace_devices_and_a_failed_report_writes_nothing() {
     if Path::new("/dev/full").exists() {
         assert_eq!(o.status.code(), Some(2), "{}", support::stderr(&o));
         assert!(!out.exists(), "written although the report failed");
+        // likewise accuracy's SVG map
+        let map = dir.path().join("map.svg");
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gough-calib"))
+            .args([
+                "accuracy",
+                "--truth",
+                "builtin:nategh-agheli-2009-measured",
+                "--model",
+                "builtin:nategh-agheli-2009",
+                "--svg",
+                s(&map),
+            ])
+            .stdout(fs::OpenOptions::new().write(true).open("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{}", support::stderr(&o));
+        assert!(support::stderr(&o).contains("standard output"));
+        assert!(!map.exists(), "SVG written although the report failed");
     }
 }
 
@@ -434,6 +452,18 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         2,
     );
     assert!(e.starts_with("gough-calib: --pairs:"), "{e}");
+    // a pair count that would be ignored, or is out of range, is refused
+    for extra in [
+        vec!["--pair-count", "6"],
+        vec!["--readings", "--pairs", "1-2,1-3,1-4,1-5", "--pair-count", "5"],
+        vec!["--readings", "--pair-count", "3"],
+        vec!["--readings", "--pair-count", "16"],
+    ] {
+        let mut args = vec!["plan", "--nominal", "builtin:nategh-agheli-2009"];
+        args.extend(&extra);
+        let e = assert_fails(&gough_calib(&args), 2);
+        assert!(e.starts_with("gough-calib: --pair-count"), "{extra:?}: {e}");
+    }
 }
 
 #[test]

@@ -235,6 +235,16 @@ impl LengthModel {
     pub fn identified_legs(&self) -> LegSet {
         self.identified
     }
+    /// Legs whose offset is estimated (readings: the identified legs; lengths: none).
+    pub fn offset_legs(&self) -> LegSet {
+        let mut s = LegSet::EMPTY;
+        for leg in Leg::ALL {
+            if self.offset_index[leg.index()].is_some() {
+                s.insert(leg);
+            }
+        }
+        s
+    }
     /// Parameter index of base point a_leg's coordinate `c`, if identified.
     pub fn base_index(&self, leg: Leg, c: usize) -> Option<usize> {
         self.index[leg.index()][c]

@@ -40,7 +40,8 @@ pub struct PlanOptions {
     pub noise_amplitude: f64,
     /// Leg stroke `[min, max]` (mm); default: the nominal's `[limits]`.
     pub stroke: Option<[f64; 2]>,
-    /// Without any stroke, angles are kept within ±this (degrees). Default 60°.
+    /// Pose angles are kept within ±this (degrees): the only limit without a stroke, a cap on the
+    /// reachable interval with one. Default 60°.
     pub max_angle_deg: f64,
     /// Distance kept from the ends of the reachable interval (degrees). Default 2°.
     pub margin_deg: f64,

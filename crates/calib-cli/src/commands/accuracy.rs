@@ -430,18 +430,21 @@ pub fn run(args: &AccuracyArgs, out: &mut dyn Write) -> Result<(), CliError> {
         ensure_not_input(path, &inputs)?;
     }
     let report = evaluate(&truth, &models).map_err(|reason| CliError::NoSolution { reason })?;
-    if let Some(path) = &args.svg {
-        let text = svg(&report, &truth).map_err(|e| CliError::Usage(format!("SVG: {e}")))?;
+    // everything is rendered first, printed next, and the SVG written last: a report that cannot
+    // be printed (stdout closed or full) leaves no file behind
+    let svg_text = match &args.svg {
+        Some(_) => Some(svg(&report, &truth).map_err(|e| CliError::Usage(format!("SVG: {e}")))?),
+        None => None,
+    };
+    let text = if args.json {
+        serde_json::to_string_pretty(&report_json(&report, &args.truth))
+            .map_err(|e| CliError::Usage(e.to_string()))?
+    } else {
+        report_text(&report, &args.truth).join("\n")
+    };
+    writeln!(out, "{text}").map_err(CliError::Stdout)?;
+    if let (Some(path), Some(text)) = (&args.svg, svg_text) {
         write_atomic(path, text.as_bytes())?;
-    }
-    let w = |out: &mut dyn Write, s: String| writeln!(out, "{s}").map_err(CliError::Stdout);
-    if args.json {
-        let text = serde_json::to_string_pretty(&report_json(&report, &args.truth))
-            .map_err(|e| CliError::Usage(e.to_string()))?;
-        return w(out, text);
-    }
-    for line in report_text(&report, &args.truth) {
-        w(out, line)?;
     }
     Ok(())
 }
@@ -492,12 +495,11 @@ pub fn calibrated_vs_nominal(
     evaluate(&truth, &[nominal, calibrated]).map_err(no_solution)
 }
 
-/// The lines `demo` prints: nominal against calibrated pose accuracy on the built-in robot
-/// (1 µm noise, the full model's six pairs, seed 1).
-pub fn demo_lines(angles_deg: &[f64]) -> Result<Vec<String>, CliError> {
-    let r = calibrated_vs_nominal(angles_deg, 0.001, 1)?;
+/// The lines `demo` prints of [`calibrated_vs_nominal`]: nominal against calibrated pose accuracy
+/// on the built-in robot.
+pub fn demo_lines(r: &AccuracyReport) -> Vec<String> {
     let (n, c) = (&r.models[0], &r.models[1]);
-    Ok(vec![
+    vec![
         String::new(),
         format!(
             "Pose accuracy bought (gough-calib accuracy): the full model above (pairs {}, readings, 1 µm);",
@@ -524,5 +526,5 @@ pub fn demo_lines(angles_deg: &[f64]) -> Result<Vec<String>, CliError> {
             c.orientation().0,
             n.position().0 / c.position().0
         ),
-    ])
+    ]
 }

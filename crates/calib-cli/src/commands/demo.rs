@@ -280,6 +280,8 @@ struct DemoReport<'a> {
     paper_figures: [[f64; 2]; 2],
     #[serde(flatten)]
     result: &'a DemoResult,
+    /// `accuracy --json` of the nominal and the full-model calibration (the text's last lines).
+    pose_accuracy: serde_json::Value,
 }
 
 /// A table of errors: a label column and base, platform, offsets.
@@ -328,6 +330,7 @@ fn paper_errors(p: [f64; 2]) -> Errors {
 pub fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let start = std::time::Instant::now();
     let r = compute(args.trials)?;
+    let accuracy = crate::commands::accuracy::calibrated_vs_nominal(&DEMO_ANGLES, PAPER_NOISE, 1)?;
     if args.json {
         let v = DemoReport {
             robot: [
@@ -338,6 +341,10 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<(), CliError> {
             noise_amplitude_mm: PAPER_NOISE,
             paper_figures: PAPER,
             result: &r,
+            pose_accuracy: crate::commands::accuracy::report_json(
+                &accuracy,
+                "builtin:nategh-agheli-2009-measured",
+            ),
         };
         return out
             .write_all(json::to_text(&v).as_bytes())
@@ -452,7 +459,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<(), CliError> {
             ))?;
         }
     }
-    for line in crate::commands::accuracy::demo_lines(&DEMO_ANGLES)? {
+    for line in crate::commands::accuracy::demo_lines(&accuracy) {
         t.line(&line)?;
     }
     t.line(&format!("({:.1} s)", start.elapsed().as_secs_f64()))

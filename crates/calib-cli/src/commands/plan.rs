@@ -126,6 +126,18 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
         ..Default::default()
     };
     if let Some(n) = args.pair_count {
+        // the count only steers the choice of pairs for readings: anywhere else it would be
+        // silently ignored
+        if !args.readings || args.pairs.is_some() {
+            return Err(CliError::Usage(
+                "--pair-count chooses how many pairs to plan for --readings; it cannot be combined with --pairs or used for lengths".into(),
+            ));
+        }
+        if !(4..=15).contains(&n) {
+            return Err(CliError::Usage(format!(
+                "--pair-count must be between 4 (the pairs (1,2)..(1,5) it starts from) and 15 (every pair of six legs), got {n}"
+            )));
+        }
         opts.pair_count = n;
     }
     if let Some(pairs) = &args.pairs {

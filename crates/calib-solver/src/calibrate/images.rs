@@ -94,25 +94,36 @@ pub fn image(
     }
 }
 
-/// The offsets' differences (mm) between two geometries that both carry offsets: zero where one
-/// was copied from the other (lengths, or a leg that never moves).
-fn offset_differences(a: &HomeGeometry, b: &HomeGeometry) -> impl Iterator<Item = f64> {
+/// The offsets' differences (mm) of the legs in `legs` between two geometries that both carry
+/// offsets. An offset that was not estimated (lengths, or a leg that never moves) is copied from
+/// the nominal, so its difference is zero: harmless to a sum or a maximum, but it would dilute an
+/// RMS, which is why [`distances`] asks only for the estimated ones.
+fn offset_differences(
+    a: &HomeGeometry,
+    b: &HomeGeometry,
+    legs: LegSet,
+) -> impl Iterator<Item = f64> {
     let pairs = a.offsets.zip(b.offsets);
-    (0..6).filter_map(move |j| pairs.map(|(x, y)| (x[j] - y[j]).abs()))
+    legs.iter()
+        .filter_map(move |leg| pairs.map(|(x, y)| (x[leg.index()] - y[leg.index()]).abs()))
 }
 
 /// Root-sum-square, largest and RMS distance to the nominal over every identified point (base
 /// points of identified legs, platform points) after the best rigid alignment of the candidate
 /// onto the nominal ([`aligned_point_distances`]: the nominal's own home frame is tilted by its
-/// errors), and over the offsets.
+/// errors), and over the estimated offsets (`offsets`; [`LengthModel::offset_legs`]).
 pub(super) fn distances(
     g: &HomeGeometry,
     nominal: &HomeGeometry,
     identified: LegSet,
+    offsets: LegSet,
 ) -> (f64, f64, f64) {
     let (mut ss, mut mx, mut n) = (0.0, 0.0f64, 0usize);
     let points = aligned_point_distances(g, nominal, identified);
-    for d in points.into_iter().chain(offset_differences(g, nominal)) {
+    for d in points
+        .into_iter()
+        .chain(offset_differences(g, nominal, offsets))
+    {
         ss += d * d;
         mx = mx.max(d);
         n += 1;
@@ -124,7 +135,7 @@ pub(super) fn distances(
 pub(super) fn max_diff(a: &HomeGeometry, b: &HomeGeometry, identified: LegSet) -> f64 {
     point_distances(a, b, identified)
         .map(|(_, d)| d)
-        .chain(offset_differences(a, b))
+        .chain(offset_differences(a, b, LegSet::ALL))
         .fold(0.0, f64::max)
 }
 
@@ -161,7 +172,8 @@ pub(super) fn canonical(
             }
         }
         let c = radial_dual(&base, radial);
-        let d = distances(&c, nominal, identified).0;
+        // Only the root-sum-square is used: copied offsets add zero to it.
+        let d = distances(&c, nominal, identified, LegSet::ALL).0;
         if best.as_ref().is_none_or(|b| d < b.0) {
             best = Some((d, c, Variant { mirror, radial }));
         }
@@ -180,6 +192,7 @@ pub(super) fn symmetric_images(
     opts: &CalibrationOptions,
 ) -> Vec<Candidate> {
     let identified = model.identified_legs();
+    let offsets = model.offset_legs();
     let radial_sets: Vec<LegSet> = if symmetric.radial {
         dual_legs().subsets().collect()
     } else {
@@ -198,7 +211,7 @@ pub(super) fn symmetric_images(
                     continue;
                 }
                 let (distance_to_nominal, max_point_distance, rms_distance_to_nominal) =
-                    distances(&g, nominal, identified);
+                    distances(&g, nominal, identified, offsets);
                 out.push(Candidate {
                     id: CandidateId(next),
                     params: model.pack(&g, &angles),

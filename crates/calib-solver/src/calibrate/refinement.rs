@@ -129,7 +129,12 @@ fn candidate(
     let params = model.pack(&geometry, &angles);
     let res = model.residuals(&params);
     let (distance_to_nominal, max_point_distance, rms_distance_to_nominal) =
-        distances(&geometry, nominal, model.identified_legs());
+        distances(
+            &geometry,
+            nominal,
+            model.identified_legs(),
+            model.offset_legs(),
+        );
     Candidate {
         id: CandidateId(usize::MAX),
         geometry,
