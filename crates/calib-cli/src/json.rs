@@ -315,7 +315,8 @@ pub fn origin_text(cal: &Calibration, o: &Origin) -> String {
                 parts.push("mirror z→−z".to_string());
             }
             if !radial.is_empty() {
-                parts.push(format!("radial dual of legs {radial}"));
+                let legs = if radial.len() == 1 { "leg" } else { "legs" };
+                parts.push(format!("radial dual of {legs} {radial}"));
             }
             let rank = cal.position(*of).map_or(0, |r| r + 1);
             format!("{} of the solution at rank {rank}", parts.join(" + "))

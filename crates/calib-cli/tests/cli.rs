@@ -9,7 +9,7 @@ use std::fs;
 
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use support::{assert_fails, data_dir, gough_calib, s, stderr, stdout};
+use support::{assert_fails, data_dir, gough_calib, ok, s, stderr, stdout};
 
 // ---------------------------------------------------------------------------------------------
 // independent kinematics
@@ -863,4 +863,57 @@ fn inputs_are_not_modified_by_a_successful_run() {
     // the output is a valid measurement file for the robot it came from
     let m = support::read_measurements(&out);
     assert_eq!(m.pairs.len(), 4);
+}
+
+#[test]
+fn compare_lists_the_offsets_when_both_robots_carry_them() {
+    let v: serde_json::Value = serde_json::from_str(&ok(&gough_calib(&[
+        "compare",
+        "--robot",
+        "builtin:nategh-agheli-2009-measured",
+        "--reference",
+        "builtin:nategh-agheli-2009",
+        "--json",
+    ])))
+    .unwrap();
+    // the published identified offsets against the design value 604.8652 mm on every leg
+    let measured = [604.4299, 607.2473, 600.4441, 605.9031, 604.5251, 600.0616];
+    let d = v["offset_difference_mm"].as_array().unwrap();
+    for (j, m) in measured.iter().enumerate() {
+        assert!(
+            (d[j].as_f64().unwrap() - (m - 604.8652)).abs() < 1e-9,
+            "{v}"
+        );
+    }
+    let rms = (measured
+        .iter()
+        .map(|m| (m - 604.8652f64).powi(2))
+        .sum::<f64>()
+        / 6.0)
+        .sqrt();
+    assert!((v["rms_offsets_mm"].as_f64().unwrap() - rms).abs() < 1e-9);
+    // a robot without offsets: nothing to compare, said as null
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain.toml");
+    let text = stdout(&gough_calib(&["robots", "--export", "nategh-agheli-2009"]));
+    let without: String = text
+        .lines()
+        .filter(|l| !l.starts_with("offsets"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    fs::write(&plain, without).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&ok(&gough_calib(&[
+        "compare",
+        "--robot",
+        s(&plain),
+        "--reference",
+        "builtin:nategh-agheli-2009",
+        "--json",
+    ])))
+    .unwrap();
+    assert!(
+        v["offset_difference_mm"].is_null() && v["rms_offsets_mm"].is_null(),
+        "{v}"
+    );
+    assert!(v["rms_base_mm"].as_f64().unwrap() < 1e-9);
 }

@@ -340,7 +340,12 @@ fn outputs_never_replace_devices_and_a_failed_report_writes_nothing() {
                 "--svg",
                 s(&map),
             ])
-            .stdout(fs::OpenOptions::new().write(true).open("/dev/full").unwrap())
+            .stdout(
+                fs::OpenOptions::new()
+                    .write(true)
+                    .open("/dev/full")
+                    .unwrap(),
+            )
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(2), "{}", support::stderr(&o));
@@ -455,7 +460,13 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
     // a pair count that would be ignored, or is out of range, is refused
     for extra in [
         vec!["--pair-count", "6"],
-        vec!["--readings", "--pairs", "1-2,1-3,1-4,1-5", "--pair-count", "5"],
+        vec![
+            "--readings",
+            "--pairs",
+            "1-2,1-3,1-4,1-5",
+            "--pair-count",
+            "5",
+        ],
         vec!["--readings", "--pair-count", "3"],
         vec!["--readings", "--pair-count", "16"],
     ] {

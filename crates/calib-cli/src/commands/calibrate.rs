@@ -219,20 +219,27 @@ pub fn write_report(
     }
     writeln!(
         out,
-        "candidates: {} ({} distinct solutions and their exact images: mirror z→−z{})",
+        "candidates: {} ({} distinct solution{} and {} exact images: mirror z→−z{})",
         cal.candidates.len(),
         cal.solutions().len(),
+        if cal.solutions().len() == 1 { "" } else { "s" },
+        if cal.solutions().len() == 1 {
+            "its"
+        } else {
+            "their"
+        },
         if images_per_solution(cal) > 1 {
             ", radial duals"
         } else {
             ""
         }
     )?;
+    let (ties, alternatives) = (cal.ties(), cal.ties().saturating_sub(1));
     writeln!(
         out,
-        "{} candidates fit within the noise: {} exact-fit alternatives to the best, ranked by distance to the nominal",
-        cal.ties(),
-        cal.ties().saturating_sub(1)
+        "{ties} candidate{} within the noise: {alternatives} exact-fit alternative{} to the best, ranked by distance to the nominal",
+        if ties == 1 { " fits" } else { "s fit" },
+        if alternatives == 1 { "" } else { "s" },
     )?;
     writeln!(
         out,
@@ -325,16 +332,18 @@ pub fn write_report(
         writeln!(out, "  angles {} (deg): {}", pair.label(), deg.join(" "))?;
     }
     writeln!(out)?;
-    writeln!(
-        out,
-        "distinct solutions (each with {} exact images{}):",
-        images_per_solution(cal),
-        if images_per_solution(cal) > 1 {
-            ": the mirror z→−z and the radial duals"
-        } else {
-            ": the mirror z→−z"
-        }
-    )?;
+    let n_images = images_per_solution(cal);
+    if n_images > 1 {
+        writeln!(
+            out,
+            "distinct solutions (each with {n_images} exact images: the mirror z→−z and the radial duals):"
+        )?;
+    } else {
+        writeln!(
+            out,
+            "distinct solutions (each with its exact image: the mirror z→−z):"
+        )?;
+    }
     writeln!(
         out,
         "  {:>4}  {:>11}  {:>12}  {:<7}  origin",

@@ -29,11 +29,19 @@ pub fn run(args: &CompareArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let (la, lb) = (a.home_lengths(), b.home_lengths());
     let legs: Vec<f64> = (0..6).map(|j| la[j] - lb[j]).collect();
     let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    // offsets when both robots carry them: ρ_A − ρ_B per leg
+    let offsets: Option<Vec<f64>> = a
+        .offsets()
+        .zip(b.offsets())
+        .map(|(x, y)| (0..6).map(|j| x[j] - y[j]).collect());
     if args.json {
         let v = json!({
             "robot": args.robot, "reference": args.reference,
             "base_mm": base, "platform_mm": platform, "home_length_difference_mm": legs,
+            "offset_difference_mm": offsets,
+            "rms_base_mm": rms(&base),
             "rms_base_a2_a6_mm": rms(&base[1..]), "rms_platform_b2_b6_mm": rms(&platform[1..]),
+            "rms_offsets_mm": offsets.as_deref().map(rms),
         });
         let text = serde_json::to_string_pretty(&v).map_err(|e| CliError::Usage(e.to_string()))?;
         return writeln!(out, "{text}").map_err(CliError::Stdout);
@@ -49,32 +57,40 @@ pub fn run(args: &CompareArgs, out: &mut dyn Write) -> Result<(), CliError> {
     w(
         out,
         format!(
-            "  {:<5} {:>12} {:>12} {:>14}",
-            "leg", "|Δa|", "|Δb|", "Δ home length"
+            "  {:<5} {:>12} {:>12} {:>12} {:>14}",
+            "leg", "|Δa|", "|Δb|", "Δρ", "Δ home length"
         ),
     )?;
     for j in 0..6 {
+        let o = offsets
+            .as_ref()
+            .map_or_else(|| "–".to_string(), |o| format!("{:.6}", o[j]));
         w(
             out,
             format!(
-                "  {:<5} {:>12.6} {:>12.6} {:>14.6}",
+                "  {:<5} {:>12.6} {:>12.6} {:>12} {:>14.6}",
                 j + 1,
                 base[j],
                 platform[j],
+                o,
                 legs[j]
             ),
         )?;
     }
+    let o = offsets
+        .as_deref()
+        .map_or_else(String::new, |o| format!(", offsets {:.6} mm", rms(o)));
     w(
         out,
         format!(
-            "  RMS a2..a6 {:.6} mm, b2..b6 {:.6} mm",
+            "  RMS a1..a6 {:.6} mm, a2..a6 {:.6} mm, b2..b6 {:.6} mm{o}",
+            rms(&base),
             rms(&base[1..]),
             rms(&platform[1..])
         ),
     )?;
     w(
         out,
-        "  (a1 is not identified by pairs (1,k): its row compares whatever both files hold)".into(),
+        "  (pairs (1,k) alone do not identify a1, nor lengths the offsets: a calibrated file lists in `not_identified` what it kept from the nominal)".into(),
     )
 }

@@ -128,13 +128,12 @@ fn candidate(
 ) -> Candidate {
     let params = model.pack(&geometry, &angles);
     let res = model.residuals(&params);
-    let (distance_to_nominal, max_point_distance, rms_distance_to_nominal) =
-        distances(
-            &geometry,
-            nominal,
-            model.identified_legs(),
-            model.offset_legs(),
-        );
+    let (distance_to_nominal, max_point_distance, rms_distance_to_nominal) = distances(
+        &geometry,
+        nominal,
+        model.identified_legs(),
+        model.offset_legs(),
+    );
     Candidate {
         id: CandidateId(usize::MAX),
         geometry,
