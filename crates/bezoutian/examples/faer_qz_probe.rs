@@ -18,12 +18,9 @@ use faer::{Auto, Mat, Par, Spec, diag::Diag};
 use num_complex::Complex64;
 use std::time::{Duration, Instant};
 
-fn rnd(s: &mut u64) -> f64 {
-    *s = s
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    ((*s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-}
+#[path = "../tests/support/mod.rs"]
+mod support;
+use support::{planted_pencil, rnd};
 
 struct Out {
     time: Duration,
@@ -143,15 +140,6 @@ fn random_pencil(n: usize, seed: u64) -> (Mat<f64>, Mat<f64>) {
         Mat::from_fn(n, n, |_, _| rnd(&mut s)),
         Mat::from_fn(n, n, |_, _| rnd(&mut s)),
     )
-}
-
-fn planted_pencil(n: usize, seed: u64) -> (Mat<f64>, Mat<f64>, Vec<f64>) {
-    let mut s = seed;
-    let x = Mat::<f64>::from_fn(n, n, |i, j| rnd(&mut s) + if i == j { 3.0 } else { 0.0 });
-    let y = Mat::<f64>::from_fn(n, n, |i, j| rnd(&mut s) + if i == j { 3.0 } else { 0.0 });
-    let l: Vec<f64> = (0..n).map(|k| -2.0 + 4.0 * k as f64 / n as f64).collect();
-    let xl = Mat::<f64>::from_fn(n, n, |i, j| x[(i, j)] * l[j]);
-    (&xl * &y, &x * &y, l)
 }
 
 fn eig_error(o: &Out, l: &[f64]) -> f64 {

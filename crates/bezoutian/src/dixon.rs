@@ -276,7 +276,7 @@ pub(crate) fn dixon_core<T: Coeff>(
             needed: bound.rows.max(bound.cols),
             budget: budget.max_dixon_side,
             detail: format!(
-                "the {}-variable elimination allows up to {}x{} Dixon matrices; raise WorkBudget::max_dixon_side to try anyway",
+                "the degrees of this {}-variable system bound its Dixon matrix by {}x{}; raise WorkBudget::max_dixon_side to try anyway",
                 n, bound.rows, bound.cols
             ),
         });

@@ -9,22 +9,9 @@ use bezoutian::{
 use faer::Mat;
 use num_complex::Complex64;
 
-fn rnd(s: &mut u64) -> f64 {
-    *s = s
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    ((*s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-}
+mod support;
 
-/// `A = X diag(λ) Y`, `B = X Y` with well-conditioned random `X`, `Y`: eigenvalues `λ`.
-fn planted_pencil(n: usize, seed: u64) -> (Mat<f64>, Mat<f64>, Vec<f64>) {
-    let mut s = seed;
-    let x = Mat::<f64>::from_fn(n, n, |i, j| rnd(&mut s) + if i == j { 3.0 } else { 0.0 });
-    let y = Mat::<f64>::from_fn(n, n, |i, j| rnd(&mut s) + if i == j { 3.0 } else { 0.0 });
-    let l: Vec<f64> = (0..n).map(|k| -2.0 + 4.0 * k as f64 / n as f64).collect();
-    let xl = Mat::<f64>::from_fn(n, n, |i, j| x[(i, j)] * l[j]);
-    (&xl * &y, &x * &y, l)
-}
+use support::{planted_pencil, rnd};
 
 #[test]
 fn planted_pencils_of_100_and_250_rows_every_pair_checked() {
