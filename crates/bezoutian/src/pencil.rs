@@ -269,16 +269,29 @@ fn frob(m: MatRef<'_, Complex64>) -> f64 {
     s.sqrt()
 }
 
-/// Backward error of `(α, β, v)` (`v` of unit norm).
-fn pair_residual(
-    a: MatRef<'_, Complex64>,
-    b: MatRef<'_, Complex64>,
+/// A pencil `(A, B)` with its Frobenius norms, which scale every backward error.
+#[derive(Clone, Copy)]
+struct Normed<'a> {
+    a: MatRef<'a, Complex64>,
+    b: MatRef<'a, Complex64>,
     na: f64,
     nb: f64,
-    al: Complex64,
-    be: Complex64,
-    v: &[Complex64],
-) -> f64 {
+}
+
+impl<'a> Normed<'a> {
+    fn new(a: MatRef<'a, Complex64>, b: MatRef<'a, Complex64>) -> Self {
+        Normed {
+            a,
+            b,
+            na: frob(a),
+            nb: frob(b),
+        }
+    }
+}
+
+/// Backward error of `(α, β, v)` (`v` of unit norm).
+fn pair_residual(p: Normed<'_>, al: Complex64, be: Complex64, v: &[Complex64]) -> f64 {
+    let Normed { a, b, na, nb } = p;
     let n = a.nrows();
     let mut num = 0.0;
     for i in 0..n {
@@ -302,14 +315,8 @@ fn pair_residual(
 /// are lifted to `ε ‖M‖` (the standard trick: the solution is then dominated by the
 /// kernel direction); the right singular vector of the smallest singular value if that
 /// does not converge.
-fn kernel_vector(
-    a: MatRef<'_, Complex64>,
-    b: MatRef<'_, Complex64>,
-    al: Complex64,
-    be: Complex64,
-    na: f64,
-    nb: f64,
-) -> Option<Vec<Complex64>> {
+fn kernel_vector(pencil: Normed<'_>, al: Complex64, be: Complex64) -> Option<Vec<Complex64>> {
+    let Normed { a, b, na, nb } = pencil;
     let n = a.nrows();
     let m = Mat::<Complex64>::from_fn(n, n, |i, j| be * a[(i, j)] - al * b[(i, j)]);
     let floor = f64::EPSILON * (be.norm() * na + al.norm() * nb).max(f64::MIN_POSITIVE);
@@ -366,7 +373,7 @@ fn kernel_vector(
         x.iter_mut().for_each(|z| *z /= xn);
     }
     let ok = x.iter().all(|z| z.re.is_finite() && z.im.is_finite())
-        && pair_residual(a, b, na, nb, al, be, &x) <= 1e-13;
+        && pair_residual(pencil, al, be, &x) <= 1e-13;
     if ok {
         return Some(x);
     }
@@ -386,7 +393,7 @@ fn check(
     opts: &PencilOptions,
 ) -> Result<(Vec<Eigenpair>, f64), f64> {
     let n = a.nrows();
-    let (na, nb) = (frob(a), frob(b));
+    let pencil = Normed::new(a, b);
     let (alpha, beta, v) = raw;
     let mut pairs = Vec::with_capacity(n);
     let mut worst = 0.0f64;
@@ -408,10 +415,10 @@ fn check(
         let mut vec = unit((0..n).map(|i| v[(i, k)]).collect());
         let mut residual = vec
             .as_ref()
-            .map_or(f64::INFINITY, |w| pair_residual(a, b, na, nb, al, be, w));
+            .map_or(f64::INFINITY, |w| pair_residual(pencil, al, be, w));
         if residual > opts.residual_tol {
-            if let Some(w) = kernel_vector(a, b, al, be, na, nb).and_then(unit) {
-                let r = pair_residual(a, b, na, nb, al, be, &w);
+            if let Some(w) = kernel_vector(pencil, al, be).and_then(unit) {
+                let r = pair_residual(pencil, al, be, &w);
                 if r < residual {
                     residual = r;
                     vec = Some(w);

@@ -68,28 +68,16 @@ pub struct PlanArgs {
     #[arg(long, value_name = "ROBOT")]
     pub nominal: String,
     /// Half-width of the uniform length noise (mm).
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MM",
-        default_value_t = 0.001
-    )]
+    #[arg(long, value_name = "MM", default_value_t = 0.001)]
+    #[arg(allow_negative_numbers = true)]
     pub noise: f64,
     /// Leg stroke `MIN,MAX` (mm); default: the nominal's `[limits]`.
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MIN,MAX",
-        value_delimiter = ','
-    )]
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
+    #[arg(allow_negative_numbers = true)]
     pub stroke: Option<Vec<f64>>,
     /// Keep pose angles within ±this (degrees): the only limit without a stroke, a cap with one.
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "DEG",
-        default_value_t = 60.0
-    )]
+    #[arg(long, value_name = "DEG", default_value_t = 60.0)]
+    #[arg(allow_negative_numbers = true)]
     pub max_angle: f64,
     /// Clamped pairs as `1-2,1-3,...` (default 1-2,1-3,1-4,1-5 for lengths; chosen for
     /// readings).
@@ -103,12 +91,8 @@ pub struct PlanArgs {
     pub pair_count: Option<usize>,
     /// How far (mm) the real robot may be from the nominal: every commanded length must be
     /// reachable, and every leg stay within the stroke, on any robot that close.
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MM",
-        default_value_t = 5.0
-    )]
+    #[arg(long, value_name = "MM", default_value_t = 5.0)]
+    #[arg(allow_negative_numbers = true)]
     pub nominal_error: f64,
     /// Poses per pair (at least 4).
     #[arg(long, value_name = "N", default_value_t = 4)]
@@ -158,9 +142,9 @@ pub struct StudyArgs {
         long,
         value_name = "MM,...",
         value_delimiter = ',',
-        allow_negative_numbers = true,
         default_value = "0.0001,0.0003,0.001,0.003,0.01"
     )]
+    #[arg(allow_negative_numbers = true)]
     pub noise: Vec<f64>,
     /// Trials per noise level.
     #[arg(long, value_name = "N", default_value_t = 100)]
@@ -205,33 +189,21 @@ pub struct CalibrateArgs {
     #[arg(long, allow_negative_numbers = true, value_name = "MM")]
     pub noise_amplitude: Option<f64>,
     /// Largest accepted drift of a clamped leg's recorded length from its home length (mm).
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MM",
-        default_value_t = 0.01
-    )]
+    #[arg(long, value_name = "MM", default_value_t = 0.01)]
+    #[arg(allow_negative_numbers = true)]
     pub clamp_tolerance: f64,
     /// How many alternative candidates the report lists.
     #[arg(long, value_name = "N", default_value_t = 5)]
     pub show: usize,
     /// Refuse (exit 1) a calibration whose predicted RMS error of the points exceeds this (mm).
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MM",
-        default_value_t = 25.0
-    )]
+    #[arg(long, value_name = "MM", default_value_t = 25.0)]
+    #[arg(allow_negative_numbers = true)]
     pub max_std: f64,
     /// How far the nominal may be from the robot (mm, per coordinate): the margin of the stroke
     /// checks, the distance beyond which a fit is implausible (10·√3 times this, RMS), and the
     /// warning about exact-fit alternatives near the nominal.
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MM",
-        default_value_t = 5.0
-    )]
+    #[arg(long, value_name = "MM", default_value_t = 5.0)]
+    #[arg(allow_negative_numbers = true)]
     pub nominal_error: f64,
     /// Reject readings the outlier test flags, one at a time (largest normalised residual first,
     /// refitting each time, at most 10), and list them; without it a flagged reading refuses the
@@ -250,12 +222,8 @@ pub struct RootsArgs {
     #[arg(long)]
     pub json: bool,
     /// Largest accepted drift of a clamped leg's recorded length from its home length (mm).
-    #[arg(
-        long,
-        allow_negative_numbers = true,
-        value_name = "MM",
-        default_value_t = 0.01
-    )]
+    #[arg(long, value_name = "MM", default_value_t = 0.01)]
+    #[arg(allow_negative_numbers = true)]
     pub clamp_tolerance: f64,
     /// For readings: a nominal robot whose offsets serve pairs whose four-line problem is
     /// degenerate (legs that move alike).

@@ -236,29 +236,52 @@ impl StartSystem {
         })
     }
 
-    /// Rust source of `start_data.rs` for this start system.
+    /// Rust source of `start_data.rs` for this start system: one line per point, one for the
+    /// squared lengths, one for the patch, one per root (so that no two blocks of lines repeat).
     pub fn to_source(&self, header: &str) -> String {
-        let mut vals = Vec::new();
-        let mut push = |c: &C| {
-            vals.push(c.re);
-            vals.push(c.im);
+        let row = |cs: &[C]| -> String {
+            let v: Vec<String> = cs
+                .iter()
+                .flat_map(|c| [format!("{:e}", c.re), format!("{:e}", c.im)])
+                .collect();
+            format!("    {},\n", v.join(", "))
         };
-        self.params.a.iter().flatten().for_each(&mut push);
-        self.params.b.iter().flatten().for_each(&mut push);
-        self.params.l2.iter().for_each(&mut push);
-        self.patch.iter().for_each(&mut push);
-        self.roots.iter().flatten().for_each(&mut push);
+        let mut rows: Vec<String> = Vec::new();
+        rows.extend(self.params.a.iter().map(|p| row(p)));
+        rows.extend(self.params.b.iter().map(|p| row(p)));
+        rows.push(row(&self.params.l2));
+        rows.push(row(&self.patch));
+        rows.extend(self.roots.iter().map(|w| row(w)));
+        let n = 2 * (36 + 6 + 8 + 8 * self.roots.len());
         let mut s = String::new();
         for line in header.lines() {
             s += &format!("//! {line}\n");
         }
         s += "\n/// a (6×3), b (6×3), squared lengths (6), patch (8), then 40 roots (8 each); complex\n";
-        s += "/// numbers as (re, im).\n";
-        s += &format!("pub(crate) const DATA: [f64; {}] = [\n", vals.len());
-        for v in vals {
-            s += &format!("    {v:e},\n");
-        }
+        s += "/// numbers as (re, im), a line per point, per vector, per root.\n";
+        s += "#[rustfmt::skip]\n";
+        s += &format!("pub(crate) const DATA: [f64; {n}] = [\n");
+        s += &rows.concat();
         s += "];\n";
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stored data are exactly what the generator writes for them: `to_source` of the
+    /// loaded start system reproduces `start_data.rs` byte for byte (layout and every digit:
+    /// `{:e}` of an f64 round-trips).
+    #[test]
+    fn stored_start_system_is_what_to_source_writes() {
+        let file = include_str!("start_data.rs");
+        let header: Vec<&str> = file
+            .lines()
+            .take_while(|l| l.starts_with("//!"))
+            .map(|l| l.trim_start_matches("//! "))
+            .collect();
+        assert_eq!(StartSystem::stored().to_source(&header.join("\n")), file);
     }
 }
