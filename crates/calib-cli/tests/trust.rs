@@ -475,6 +475,15 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         let e = assert_fails(&gough_calib(&args), 2);
         assert!(e.starts_with("gough-calib: --pair-count"), "{extra:?}: {e}");
     }
+    // a thread count that would only exhaust the machine is refused before any thread starts
+    let e = assert_fails(
+        &gough_calib(&["study", "--trials", "1", "--threads", "100000", "--quiet"]),
+        2,
+    );
+    assert!(
+        e.starts_with("gough-calib: --threads 100000 is more than"),
+        "{e}"
+    );
 }
 
 #[test]

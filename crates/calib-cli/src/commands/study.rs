@@ -25,6 +25,8 @@ use crate::error::CliError;
 use crate::input::{self, RobotSpec};
 use crate::output;
 
+/// The most worker threads `--threads` may ask for, per core.
+const MAX_THREADS_PER_CORE: usize = 4;
 /// The CSV header: one row per trial.
 pub const CSV_HEADER: &str = "noise_amplitude_mm,sigma_mm,seed,rms_base_error_mm,rms_platform_error_mm,max_error_mm,rms_residual_mm,ties,failure,refused";
 
@@ -95,8 +97,18 @@ impl Config {
                 args.seed, args.trials
             ));
         }
-        if args.threads == Some(0) {
-            return usage("--threads must be at least 1".into());
+        // one thread per core is the useful most; a few times that is harmless, thousands
+        // would only exhaust the machine (each worker has its own stack)
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let most = MAX_THREADS_PER_CORE * cores;
+        match args.threads {
+            Some(0) => return usage("--threads must be at least 1".into()),
+            Some(n) if n > most => {
+                return usage(format!(
+                    "--threads {n} is more than {most} ({MAX_THREADS_PER_CORE} per core on this machine's {cores}); the trials use one core each"
+                ));
+            }
+            _ => {}
         }
         if args.csv == args.svg {
             return usage(format!(
