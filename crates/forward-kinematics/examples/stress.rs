@@ -10,10 +10,11 @@
 //! relative residual and the mean time per solve.
 
 use forward_kinematics::{SolveOptions, SolveTermination, pose_distance, solve_all};
-use nalgebra::{Unit, Vector3};
-use platform_model::{Geometry, Pose, rodrigues};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 fn main() {
     let n: usize = std::env::args()
@@ -27,27 +28,9 @@ fn main() {
     let mut worst = 0.0f64;
     let mut rounds = 0;
     let t0 = std::time::Instant::now();
-    for _ in 0..n {
-        let mut pt = |r: f64, k: usize| {
-            let a = (60.0 * k as f64 + rng.random_range(-25.0..25.0f64)).to_radians();
-            let rr = r * rng.random_range(0.8..1.2);
-            Vector3::new(rr * a.cos(), rr * a.sin(), rng.random_range(-30.0..30.0))
-        };
-        let base = std::array::from_fn(|k| pt(300.0, k));
-        let platform = std::array::from_fn(|k| pt(150.0, k));
-        let axis = Unit::new_normalize(Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        ));
-        let rot = rodrigues(&axis, rng.random_range(-25.0..25.0f64).to_radians());
-        let pos = Vector3::new(
-            rng.random_range(-50.0..50.0),
-            rng.random_range(-50.0..50.0),
-            rng.random_range(400.0..600.0),
-        );
-        let pose = Pose::new(rot, pos);
-        let Ok(g) = Geometry::new("random", base, platform, pose) else {
+    for k in 0..n {
+        let (g, pose) = common::random_platform(&mut rng);
+        let Ok(g) = g else {
             continue;
         };
         let l = g.leg_lengths(&pose);
@@ -56,7 +39,7 @@ fn main() {
         if all.termination == SolveTermination::Complete && all.count_with_multiplicity() == 40 {
             complete += 1;
         } else {
-            other.push(all.termination);
+            other.push((k, all.termination));
         }
         if all
             .real()
@@ -78,6 +61,6 @@ fn main() {
         dt * 1e3
     );
     if !other.is_empty() {
-        println!("not complete: {other:?}");
+        println!("not complete (platform index, termination): {other:?}");
     }
 }

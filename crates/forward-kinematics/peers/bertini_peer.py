@@ -4,7 +4,7 @@
 Same Study system as singular_fk.py (chart q0 = 1, 7 quadrics, expanded into monomials here),
 homogenized and solved by Bertini's zero-dimensional total-degree algorithm in double precision
 with the Cauchy endgame (2^7 = 128 paths). (The adaptive-precision variant stopped with
-"CauchyEG Run time and point must be of matching precision" in bertini 1.0.0.) Prints the wall time, the number of solutions returned, how many are
+"CauchyEG Run time and point must be of matching precision" in bertini 2.0.0 (it reports __version__ 1.0.0).) Prints the wall time, the number of solutions returned, how many are
 finite with q != 0, and how many of those are real.
 Usage: python3 bertini_peer.py
 """

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Peers of `solve_all` on Dietmaier's platform, measured on this machine (docs/forward-kinematics.md).
 #   bash crates/forward-kinematics/peers/run_peers.sh [TIMEOUT_SECONDS]
-# Needs Singular (`apt-get install -y singular`) and, for the homotopy peers, `pip install pycontinuum`
-# and `pip install bertini`;
+# Needs Singular (`apt-get install -y singular`) and, for the homotopy peers,
+# `pip install pycontinuum==0.1.1` and `pip install bertini==2.0.0` (the versions of the doc's table);
 # a missing tool is reported and skipped. Not part of CI.
 set -u
 here="$(cd "$(dirname "$0")" && pwd)"

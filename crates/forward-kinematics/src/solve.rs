@@ -245,12 +245,11 @@ enum End {
 /// `t` beyond which a path that stops is at its endpoint (singular, or at infinity).
 const END_ZONE: f64 = 1.0 - 1e-4;
 
-fn run_path(segments: &[(&Params, &Params)], patch: &[C; N], w0: [C; N]) -> End {
-    let steps = Steps::default();
+fn run_path(segments: &[(&Params, &Params)], patch: &[C; N], w0: [C; N], steps: &Steps) -> End {
     let mut w = w0;
     let last = segments.len() - 1;
     for (k, (a, b)) in segments.iter().enumerate() {
-        let end = track::track(a, b, patch, w, &steps);
+        let end = track::track(a, b, patch, w, steps);
         if k < last {
             match end {
                 PathEnd::Reached {
@@ -330,7 +329,12 @@ pub fn solve_all(
         )));
     }
     let mut ends: Vec<End> = parallel_map(&start.roots, |w| {
-        run_path(&[(&start.params, &target)], &start.patch, *w)
+        run_path(
+            &[(&start.params, &target)],
+            &start.patch,
+            *w,
+            &Steps::default(),
+        )
     });
     let mut paths = ASSEMBLY_MODES;
     let mut rng = Rng::new(opts.seed);
@@ -348,10 +352,27 @@ pub fn solve_all(
                 &[(&start.params, &mid), (&mid, &target)],
                 &start.patch,
                 start.roots[i],
+                &Steps::careful(),
             )
         });
+        // a re-tracked end replaces the earlier one only if it is better: not a failure, not a
+        // simple root that another path already holds, not singular where the end was simple. (Both members of a coinciding pair
+        // are re-tracked, and one of them was right: letting it land on a third path's root
+        // would only move the coincidence there, round after round.)
         for (i, e) in bad.into_iter().zip(again) {
-            ends[i] = e;
+            let better = match &e {
+                End::Failed => false,
+                End::Simple(w) => !ends.iter().enumerate().any(|(j, o)| {
+                    j != i
+                        && matches!(o, End::Simple(x) if start::root_distance(x, w) < SIMPLE_GROUP)
+                }),
+                // a singular or infinite end only replaces a failure: a simple end (even a
+                // shared one) is nearer to certification
+                End::Singular(_) | End::AtInfinity => matches!(ends[i], End::Failed),
+            };
+            if better {
+                ends[i] = e;
+            }
         }
     }
     let assembly = certify(
@@ -378,8 +399,11 @@ pub fn solve_all(
     Ok(assembly)
 }
 
-/// Paths to re-track: failed ones, and every member of a group of simple endpoints that coincide
-/// (two paths cannot end at one simple root: one of them jumped).
+/// Paths to re-track: failed ones, every member of a group of simple endpoints that coincide
+/// (two paths cannot end at one simple root: one of them jumped), and singular endpoints that no
+/// other path reaches (an isolated root of multiplicity m ends m paths, so a lone singular end is
+/// either a path that stalled near an ill-conditioned simple root or a curve of solutions; a
+/// detour tells them apart: the first ends simple, the second singular again).
 fn suspicious(ends: &[End]) -> Vec<usize> {
     let mut bad = Vec::new();
     for (i, e) in ends.iter().enumerate() {
@@ -394,7 +418,16 @@ fn suspicious(ends: &[End]) -> Vec<usize> {
                     bad.push(i);
                 }
             }
-            End::Singular(_) | End::AtInfinity => {}
+            End::Singular(w) => {
+                let company = ends.iter().enumerate().any(|(j, o)| {
+                    j != i
+                        && matches!(o, End::Singular(x) if start::root_distance(x, w) < SINGULAR_GROUP)
+                });
+                if !company {
+                    bad.push(i);
+                }
+            }
+            End::AtInfinity => {}
         }
     }
     bad

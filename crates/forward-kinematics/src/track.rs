@@ -28,8 +28,8 @@ pub(crate) const CORRECTOR_ITERATIONS: usize = 3;
 /// converges quadratically there, so the point is then at rounding level (1e-12² ≪ 1 ulp).
 pub(crate) const END_TOLERANCE: f64 = 1e-12;
 
-/// Largest `max |f(w)|` of a converged endpoint: the equations are sums of O(1) terms after
-/// the normalisation, so 1e-13 is a few hundred ulp.
+/// Largest `max |f(w)| / max(1, |w|²)` of a converged endpoint: the equations are quadrics with
+/// O(1) coefficients after the normalisation, so 1e-13 is a few hundred ulp of their terms.
 pub(crate) const RESIDUAL_FLOOR: f64 = 1e-13;
 
 /// Step-size limits of the tracker.
@@ -41,6 +41,8 @@ pub(crate) struct Steps {
     pub max_steps: usize,
     /// Relative size of the last corrector step at which a point is on the path.
     pub tolerance: f64,
+    /// Relative predictor error the step-size control aims at.
+    pub target: f64,
 }
 
 impl Default for Steps {
@@ -51,6 +53,20 @@ impl Default for Steps {
             min: 1e-10,
             max_steps: 5000,
             tolerance: PATH_TOLERANCE,
+            target: PREDICTOR_TARGET,
+        }
+    }
+}
+
+impl Steps {
+    /// For re-tracking a path that jumped or failed: a predictor error aimed 100 times lower
+    /// and steps at most 0.05 (about 2.5× the linear solves of a default path).
+    pub(crate) fn careful() -> Steps {
+        Steps {
+            max: 0.05,
+            target: PREDICTOR_TARGET / 100.0,
+            max_steps: 20_000,
+            ..Steps::default()
         }
     }
 }
@@ -155,9 +171,7 @@ pub(crate) fn track(ps: &Params, pe: &Params, c: &[C; N], w0: [C; N], steps: &St
                 t = if h >= 1.0 - t { 1.0 } else { t + h };
                 k1 = None;
                 // RK4's error is O(h⁵): aim the next predictor error at PREDICTOR_TARGET
-                let factor = (PREDICTOR_TARGET / first.max(1e-300))
-                    .powf(0.2)
-                    .clamp(0.5, 2.0);
+                let factor = (steps.target / first.max(1e-300)).powf(0.2).clamp(0.5, 2.0);
                 dt = (h * factor).min(steps.max);
             }
             None => dt = h / 2.0,
@@ -166,8 +180,12 @@ pub(crate) fn track(ps: &Params, pe: &Params, c: &[C; N], w0: [C; N], steps: &St
     match newton(pe, c, w, 8, END_TOLERANCE) {
         Some((wf, converged)) => {
             // Newton may stop on its contraction test at rounding level: accept a point whose
-            // equations vanish to rounding (the equations are O(1) by the normalisation)
-            let small = system::norm_inf(&system::eval(pe, c, &wf, None).f) <= RESIDUAL_FLOOR;
+            // equations vanish to rounding. The equations are quadrics with O(1) coefficients
+            // (the normalisation), so their rounding level grows like |w|²: a root with
+            // coordinates of 100 (complex modes far from the robot) has residuals of ~1e-11.
+            let scale = system::norm_inf(&wf).max(1.0).powi(2);
+            let small =
+                system::norm_inf(&system::eval(pe, c, &wf, None).f) <= RESIDUAL_FLOOR * scale;
             PathEnd::Reached {
                 w: if converged || small { wf } else { w },
                 converged: converged || small,

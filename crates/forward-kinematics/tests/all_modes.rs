@@ -302,3 +302,26 @@ fn a_platform_with_a_continuum_of_poses_is_refused() {
         "{err}"
     );
 }
+
+/// Platform 382 of the stress example (seed 1): one of its complex modes has Study coordinates
+/// of about 170, where the equations' rounding level is ~1e-11, not 1e-13; its path used to end
+/// "singular" and alone, and the solve was refused as `NotIsolated`. Every mode is simple.
+#[test]
+fn a_mode_with_large_coordinates_is_certified_simple() {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    for _ in 0..382 {
+        let _ = common::random_platform(&mut rng);
+    }
+    let (g, pose) = common::random_platform(&mut rng);
+    let g = g.unwrap();
+    let all = solve_all(&g, &g.leg_lengths(&pose), &SolveOptions::default()).unwrap();
+    assert_eq!(all.termination, SolveTermination::Complete);
+    assert_eq!(all.count_with_multiplicity(), 40);
+    assert!(
+        all.solutions
+            .iter()
+            .all(|s| !s.singular && s.multiplicity == 1)
+    );
+    assert!(all.nearest_real(&pose, 150.0).is_some());
+}
