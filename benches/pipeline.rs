@@ -319,7 +319,8 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             calib_cli::json::to_text(&calib_cli::json::CalibrationReport::new(
                 black_box(&cal),
-                &user,
+                Some(&user),
+                None,
             ))
         })
     });

@@ -61,7 +61,7 @@ pub struct CalibrationReport {
     /// What the data did not determine (robot-file keys, kept from the nominal).
     pub not_identified: Vec<String>,
     /// The best candidate in the nominal's frames.
-    pub best_user_frames: UserFrames,
+    pub best_user_frames: Option<UserFrames>,
     /// Whether the best candidate may be used (exit 0); if not, `refusal` says why (exit 1).
     pub accepted: bool,
     /// Why the best candidate must not be used (`null` when accepted).
@@ -378,8 +378,9 @@ impl CandidateReport {
 }
 
 impl CalibrationReport {
-    /// The report of a calibration whose best candidate is `best_user` in the user's frames.
-    pub fn new(cal: &Calibration, best_user: &Geometry) -> Self {
+    /// The report of a calibration whose best candidate is `best_user` in the user's frames
+    /// (`None` when it cannot be put there), refused for `refused` (`None`: accepted).
+    pub fn new(cal: &Calibration, best_user: Option<&Geometry>, refused: Option<String>) -> Self {
         let test = cal.diagnosis.outlier_test;
         let threshold = test.threshold;
         CalibrationReport {
@@ -393,9 +394,9 @@ impl CalibrationReport {
             distinct_solutions: cal.solutions().len(),
             warnings: cal.warnings.iter().map(|w| w.to_string()).collect(),
             not_identified: cal.not_identified(),
-            best_user_frames: UserFrames::new(best_user, cal.not_identified()),
-            accepted: cal.check().is_ok(),
-            refusal: cal.check().err().map(|e| e.to_string()),
+            best_user_frames: best_user.map(|g| UserFrames::new(g, cal.not_identified())),
+            accepted: refused.is_none(),
+            refusal: refused,
             suspect_readings: cal
                 .diagnosis
                 .suspects

@@ -61,6 +61,14 @@ fn every_mistake_in_the_corpus_is_refused_with_its_message() {
         args.extend(m.args.iter().map(String::as_str));
         let o = gough_calib(&args);
         let err = assert_fails(&o, m.exit);
+        if m.exit == 1 {
+            // a refusal still prints the whole report, ending with why
+            assert!(
+                stdout(&o).contains("\nREFUSED: "),
+                "{name}: refused without a report: {}",
+                stdout(&o)
+            );
+        }
         for f in &m.fragments {
             assert!(err.contains(f.as_str()), "{name}: expected `{f}` in: {err}");
         }

@@ -492,24 +492,31 @@ pub fn run(args: &CalibrateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let config = Config::from_args(args)?;
     let (nominal, m, cal) = solve(&config)?;
     let name = format!("{}-calibrated", nominal.name());
-    let best_user = cal
-        .best_in_user_frames(&nominal, &name)
-        .map_err(|e| CliError::NoSolution {
-            reason: format!("the best candidate cannot be expressed in the nominal's frames: {e}"),
-        })?;
+    // a best candidate that cannot be put in the nominal's frames (e.g. an absurd offset) is a
+    // refusal like the solver's own: reported in full, never written
+    let user = cal.best_in_user_frames(&nominal, &name).map_err(|e| {
+        format!("the best candidate cannot be expressed in the nominal's frames: {e}")
+    });
     let verdict = cal.check();
+    let refused: Option<String> = match (&verdict, &user) {
+        (Err(e), _) => Some(e.to_string()),
+        (Ok(()), Err(reason)) => Some(reason.clone()),
+        (Ok(()), Ok(_)) => None,
+    };
     if config.json {
-        let text = json::to_text(&CalibrationReport::new(&cal, &best_user));
-        out.write_all(text.as_bytes()).map_err(CliError::Stdout)?;
+        let report = CalibrationReport::new(&cal, user.as_ref().ok(), refused.clone());
+        out.write_all(json::to_text(&report).as_bytes())
+            .map_err(CliError::Stdout)?;
     } else {
         write_report(&config, &m, &cal, out).map_err(CliError::Stdout)?;
-        if let Err(e) = &verdict {
-            writeln!(out, "\nREFUSED: {e}").map_err(CliError::Stdout)?;
+        if let Some(r) = &refused {
+            writeln!(out, "\nREFUSED: {r}").map_err(CliError::Stdout)?;
         }
     }
     out.flush().map_err(CliError::Stdout)?;
     // a refused calibration is reported, never written
     verdict.map_err(|e| refusal(&config, e))?;
+    let best_user = user.map_err(|reason| CliError::NoSolution { reason })?;
     if let Some(o) = &config.output {
         let text = robot_file(
             &cal,
