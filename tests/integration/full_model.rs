@@ -388,3 +388,39 @@ fn rms_distance_to_nominal_counts_only_estimated_parameters() {
         }
     }
 }
+
+/// The robot written for the user reproduces every measured home length, the legs whose base
+/// point the pairs do not identify included (a₁ under pairs (1,k): the nominal's point, moved
+/// along its leg onto the measured length), with lengths and with readings.
+#[test]
+fn the_calibrated_robot_reproduces_every_measured_home_length() {
+    let truth = platform_model::builtin("nategh-agheli-2009-measured").unwrap();
+    let nominal = platform_model::builtin("nategh-agheli-2009").unwrap();
+    let opts = CalibrationOptions::default();
+    for protocol in [
+        Protocol::paper(&REFERENCE_ANGLES_DEG, Noise::None, 0),
+        Protocol::paper(&REFERENCE_ANGLES_DEG, Noise::None, 0).recording_readings(),
+    ] {
+        let m = simulate(&truth, &protocol).unwrap().measurements;
+        let cal = calibrate(&nominal, &m, &opts).unwrap();
+        assert!(!cal.model.identified_legs().contains(leg(1)));
+        let g = cal.best_in_user_frames(&nominal, "calibrated").unwrap();
+        let lengths = g.leg_lengths(g.home());
+        let offsets = g.offsets().unwrap();
+        for j in 0..6 {
+            let measured = match m.quantity {
+                platform_model::Quantity::Length => m.home[j],
+                platform_model::Quantity::Reading => m.home[j] + offsets[j],
+            };
+            assert!(
+                (lengths[j] - measured).abs() < 1e-6,
+                "leg {}: {} written, {measured} measured",
+                j + 1,
+                lengths[j]
+            );
+        }
+        // a₁ stays on the nominal's side: its direction from b₁ is the nominal's
+        let d = (g.base()[0] - nominal.base()[0]).norm();
+        assert!(d < 10.0, "a1 moved {d} mm from the nominal's");
+    }
+}

@@ -198,8 +198,13 @@ pub enum SolveError {
     },
     /// The data do not determine the robot usefully.
     #[error(
-        "no candidate calibration: the data do not determine the robot usefully: the predicted RMS error of the attachment points is {predicted:.3} mm (limit {} mm) at σ = {sigma:.2e} mm; the pose angles are probably too small (the error grows roughly like 1/θ⁴): spread the poses wider (see `gough-calib plan`)",
-        Num(*.limit)
+        "no candidate calibration: the data do not determine the robot usefully: the predicted RMS error of the attachment points is {predicted:.3} mm (limit {} mm) at σ = {sigma:.2e} mm; {}",
+        Num(*.limit),
+        if *.sigma_overstated {
+            "but the residual is far below that σ (χ² test): the σ given looks overstated; give the sensors' real σ, or none to estimate it from the residual"
+        } else {
+            "the pose angles are probably too small (the error grows roughly like 1/θ⁴): spread the poses wider (see `gough-calib plan`)"
+        }
     )]
     Unusable {
         /// Predicted RMS standard deviation of the identified points (mm).
@@ -208,6 +213,9 @@ pub enum SolveError {
         limit: f64,
         /// σ of one measurement (mm).
         sigma: f64,
+        /// Whether σ was given and the residual is far below it (the χ² test's lower limit): then
+        /// the σ, not the poses, is the likely cause.
+        sigma_overstated: bool,
     },
     /// The nominal geometry cannot serve as a start.
     #[error("nominal geometry: {0}")]

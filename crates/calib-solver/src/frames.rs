@@ -91,14 +91,18 @@ pub fn aligned_point_distances(a: &HomeGeometry, b: &HomeGeometry, identified: L
 
 /// A calibrated home-frame geometry in the nominal's base and platform frames.
 ///
-/// The identified base points are aligned to the nominal's base points (a₁, when not identified,
-/// is kept from the nominal); platform points b₁..b₆ are aligned to the nominal platform points;
-/// the home pose follows. Offsets are the calibrated ones when estimated, otherwise the nominal's;
-/// the stroke is the nominal's.
+/// The identified base points are aligned to the nominal's base points; platform points b₁..b₆ are
+/// aligned to the nominal platform points; the home pose follows. A base point that is not
+/// identified (a₁ under pairs (1,k)) is the nominal's, moved along the line to its leg's platform
+/// point at home until that leg has its measured home length `home_lengths[j]` (the point of that
+/// sphere nearest the nominal's: the data say nothing else of it, and the file must reproduce every
+/// measured length); `None` keeps the nominal's as it is. Offsets are the calibrated ones when
+/// estimated, otherwise the nominal's; the stroke is the nominal's.
 pub fn to_user_frames(
     h: &HomeGeometry,
     nominal: &Geometry,
     identified: LegSet,
+    home_lengths: Option<&[f64; 6]>,
     name: &str,
 ) -> Result<Geometry, ModelError> {
     let legs: Vec<Leg> = identified.iter().collect();
@@ -107,17 +111,21 @@ pub fn to_user_frames(
     let (rb, tb) = kabsch(&src, &dst).ok_or(ModelError::DegenerateHomeFrame)?;
     let (rp, tp) =
         kabsch(&h.platform, nominal.platform()).ok_or(ModelError::DegenerateHomeFrame)?;
-    let base: [Vector3<f64>; 6] = std::array::from_fn(|i| {
-        if identified.contains(Leg::ALL[i]) {
-            rb * h.base[i] + tb
-        } else {
-            nominal.base()[i]
-        }
-    });
-    let platform = std::array::from_fn(|i| rp * h.platform[i] + tp);
+    let platform: [Vector3<f64>; 6] = std::array::from_fn(|i| rp * h.platform[i] + tp);
     // platform frame → home frame: x ↦ Rpᵀ(x − tp); home frame → base frame: y ↦ Rb y + tb
     let rot = rb * rp.transpose();
     let pos = tb - rot * tp;
+    let base: [Vector3<f64>; 6] = std::array::from_fn(|i| {
+        if identified.contains(Leg::ALL[i]) {
+            return rb * h.base[i] + tb;
+        }
+        let a = nominal.base()[i];
+        let b = rot * platform[i] + pos;
+        match home_lengths {
+            Some(l) if l[i] > 0.0 && (a - b).norm() > 0.0 => b + (a - b) * (l[i] / (a - b).norm()),
+            _ => a,
+        }
+    });
     let mut g = Geometry::new(name, base, platform, Pose::new(rot, pos))?;
     if let Some(o) = h.offsets.or(nominal.offsets()) {
         g = g.with_offsets(o)?;

@@ -198,6 +198,10 @@ impl LengthModel {
     pub fn quantity(&self) -> Quantity {
         self.quantity
     }
+    /// The measured home values (lengths or readings) of the six legs.
+    pub fn home_values(&self) -> &[f64; 6] {
+        &self.home
+    }
     /// Number of coordinate parameters (27 for pairs (1,k)).
     pub fn n_coordinates(&self) -> usize {
         self.n_coordinates

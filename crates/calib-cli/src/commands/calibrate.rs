@@ -476,6 +476,12 @@ pub fn robot_file(
             "{} NOT identified by these pairs: kept from the nominal",
             not_identified.join(", ")
         ));
+        if not_identified.iter().any(|k| k.starts_with("base")) {
+            lines.push(
+                "(a base point kept from the nominal is moved along its leg onto the measured home length)"
+                    .to_string(),
+            );
+        }
     }
     lines.push(format!(
         "frames: identified base points aligned to nominal `{}`, platform points to its platform frame",

@@ -24,7 +24,7 @@ mod usability;
 use std::time::{Duration, Instant};
 
 use nalgebra::DVector;
-use platform_model::{Geometry, HomeGeometry, Leg, LegSet, Measurements};
+use platform_model::{Geometry, HomeGeometry, Leg, LegSet, Measurements, Quantity};
 use serde::Serialize;
 
 use crate::diagnosis::{Diagnosis, DiagnosisOptions, SigmaSource, Suspect, diagnose};
@@ -339,12 +339,15 @@ impl Calibration {
         nominal: &Geometry,
         name: &str,
     ) -> Result<Geometry, platform_model::ModelError> {
-        to_user_frames(
-            &self.best().geometry,
-            nominal,
-            self.model.identified_legs(),
-            name,
-        )
+        let g = &self.best().geometry;
+        // the measured home lengths: lengths as recorded, readings through the offsets used
+        let values = self.model.home_values();
+        let lengths: [f64; 6] = match (self.model.quantity(), g.offsets.or(nominal.offsets())) {
+            (Quantity::Length, _) => *values,
+            (Quantity::Reading, Some(o)) => std::array::from_fn(|j| values[j] + o[j]),
+            (Quantity::Reading, None) => [0.0; 6],
+        };
+        to_user_frames(g, nominal, self.model.identified_legs(), Some(&lengths), name)
     }
 }
 

@@ -111,6 +111,9 @@ pub(super) fn verdict(
             predicted,
             limit: opts.max_std_mm,
             sigma,
+            sigma_overstated: diagnosis
+                .chi_square
+                .is_some_and(|c| c.statistic < c.lower),
         });
     }
     let far = far_limit(opts);
