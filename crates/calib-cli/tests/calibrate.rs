@@ -70,15 +70,19 @@ fn calibrate_json_recovers_the_truth_and_lists_every_alternative() {
         assert!((a.as_f64().unwrap() - t).abs() < 1e-7);
     }
     assert!(v["exact_fit_alternatives"].as_u64().unwrap() >= 63);
-    // the robot file: valid, a1 from the nominal, and it reproduces the measured lengths
+    // the robot file: valid, a1 from the nominal (moved along leg 1 onto its measured home
+    // length), and it reproduces every measured length
     let written = fs::read_to_string(&out).unwrap();
     assert!(written.contains("not_identified = [\"base[0]\"]"));
     let cal = read_robot(&out);
     let nom = read_robot(&nominal);
-    assert_eq!(cal.base()[0], nom.base()[0]);
+    let moved = cal.base()[0] - nom.base()[0];
+    let leg = nom.base()[0] - (cal.home().rotation * cal.platform()[0] + cal.home().position);
+    assert!(moved.norm() < 10.0, "a1 moved {} mm", moved.norm());
+    assert!(moved.cross(&leg).norm() < 1e-6 * moved.norm().max(1.0) * leg.norm());
     let meas = read_measurements(&m);
     let home = cal.home_lengths();
-    for j in 1..6 {
+    for j in 0..6 {
         assert!((home[j] - meas.home[j]).abs() < 1e-6);
     }
 }

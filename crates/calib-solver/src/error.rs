@@ -378,6 +378,31 @@ pub enum Warning {
         /// Condition number of the Schur complement of the global block.
         condition: f64,
     },
+    /// The best fit is far from the nominal, though within the refusal limit: a nominal of
+    /// another robot, another leg numbering or other frames looks like this.
+    #[error(
+        "the best fit is {} mm (RMS over the points, aligned) from the nominal, more than three times the error it is said to have (±{} mm per coordinate, --nominal-error): check that the nominal is this robot, with the same leg numbering"
+        , Num(*.distance_mm), Num(*.nominal_error_mm)
+    )]
+    FarFromNominal {
+        /// RMS distance per point of the best fit to the nominal (mm).
+        distance_mm: f64,
+        /// The nominal's stated error (mm per coordinate).
+        nominal_error_mm: f64,
+    },
+    /// The calibration is predicted to be no more accurate than the nominal is said to be.
+    #[error(
+        "the predicted RMS error of the attachment points ({} mm) is not below the nominal's stated error ({} mm per point, from ±{} mm per coordinate): this calibration may be no better than the nominal; spread the poses wider or lower the noise (see `gough-calib plan`)"
+        , Num(*.predicted_mm), Num(*.nominal_point_mm), Num(*.nominal_error_mm)
+    )]
+    NoBetterThanNominal {
+        /// Predicted RMS standard deviation of the identified points (mm).
+        predicted_mm: f64,
+        /// The nominal's stated error per point, √3·e (mm).
+        nominal_point_mm: f64,
+        /// The nominal's stated error per coordinate, e (mm).
+        nominal_error_mm: f64,
+    },
     /// The algebraic stages need pairs (1,k); with other pairs only stage 3 from the nominal runs.
     #[error("some pairs do not clamp leg 1: stages 1-2 skipped, stage 3 from the nominal only")]
     AlgebraicStagesSkipped,

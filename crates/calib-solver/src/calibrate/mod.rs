@@ -347,7 +347,13 @@ impl Calibration {
             (Quantity::Reading, Some(o)) => std::array::from_fn(|j| values[j] + o[j]),
             (Quantity::Reading, None) => [0.0; 6],
         };
-        to_user_frames(g, nominal, self.model.identified_legs(), Some(&lengths), name)
+        to_user_frames(
+            g,
+            nominal,
+            self.model.identified_legs(),
+            Some(&lengths),
+            name,
+        )
     }
 }
 
@@ -530,6 +536,23 @@ fn fit(
                 nominal_error_mm: opts.nominal_error_mm,
             });
         }
+    }
+    // plausibility warnings that stop short of a refusal (the limits of `usability::verdict` are
+    // ten times the nominal's stated error, and `max_std_mm`)
+    let nominal_point = 3f64.sqrt() * opts.nominal_error_mm;
+    if candidates[0].rms_distance_to_nominal > 3.0 * nominal_point {
+        warnings.push(Warning::FarFromNominal {
+            distance_mm: candidates[0].rms_distance_to_nominal,
+            nominal_error_mm: opts.nominal_error_mm,
+        });
+    }
+    let predicted = usability::predicted_error(&best_cov, &model, sigma);
+    if predicted >= nominal_point {
+        warnings.push(Warning::NoBetterThanNominal {
+            predicted_mm: predicted,
+            nominal_point_mm: nominal_point,
+            nominal_error_mm: opts.nominal_error_mm,
+        });
     }
     let refusal = usability::verdict(
         &candidates[0],

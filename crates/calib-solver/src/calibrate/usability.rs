@@ -50,10 +50,18 @@ pub(super) fn far_limit(opts: &CalibrationOptions) -> f64 {
     10.0 * 3f64.sqrt() * opts.nominal_error_mm
 }
 
+/// The predicted RMS error of the identified points (mm): the larger of the base points' and the
+/// platform points' RMS standard deviations (an average of the two would let poorly determined
+/// base points pass on the strength of well-determined platform points).
+pub(super) fn predicted_error(cov: &Covariance, model: &LengthModel, sigma: f64) -> f64 {
+    let s = cov.point_std(model, sigma);
+    s.rms_base().max(s.rms_platform())
+}
+
 /// What the best fit says about the data, in order of precedence: a residual the data cannot
 /// come from; with σ given, a residual that contradicts σ (χ²); readings that disagree with the
 /// others (the outlier test) unless they were rejected; a fit that does not determine the robot
-/// usefully (its predicted RMS error over the identified points, `σ √(tr Cov_coords / n)`, above
+/// usefully (its predicted RMS error of the base or of the platform points, [`predicted_error`], above
 /// [`CalibrationOptions::max_std_mm`]); a fit implausibly far from the nominal. `None` if the
 /// calibration can be used.
 #[allow(clippy::too_many_arguments)]
@@ -104,16 +112,13 @@ pub(super) fn verdict(
             alpha: diagnosis.outlier_test.false_alarm_rate,
         });
     }
-    let points = model.identified_legs().len() + 5;
-    let predicted = sigma * (cov.coordinate_trace(model) / points as f64).sqrt();
+    let predicted = predicted_error(cov, model, sigma);
     if predicted.is_nan() || predicted > opts.max_std_mm {
         return Some(SolveError::Unusable {
             predicted,
             limit: opts.max_std_mm,
             sigma,
-            sigma_overstated: diagnosis
-                .chi_square
-                .is_some_and(|c| c.statistic < c.lower),
+            sigma_overstated: diagnosis.chi_square.is_some_and(|c| c.statistic < c.lower),
         });
     }
     let far = far_limit(opts);
