@@ -279,8 +279,8 @@ fn fk_without_a_real_mode_exits_1() {
         1,
     );
     assert!(err.contains("no real assembly mode"), "{err}");
-    // --all still lists the 40 complex modes
-    let v = json(&gough_calib(&[
+    // --all still lists the 40 complex modes, and exits 1 likewise
+    let o = gough_calib(&[
         "fk",
         "--robot",
         "builtin:nategh-agheli-2009-measured",
@@ -288,8 +288,57 @@ fn fk_without_a_real_mode_exits_1() {
         "10,10,10,10,10,10",
         "--all",
         "--json",
-    ]));
+    ]);
+    assert_fails(&o, 1);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("valid JSON");
     let sols = v["solutions"].as_array().unwrap();
     assert_eq!(sols.len(), 40);
     assert!(sols.iter().all(|s| s["real"] == false));
+}
+
+#[test]
+fn absurd_lengths_are_refused_and_impossible_ones_say_so() {
+    let robot = "builtin:nategh-agheli-2009-measured";
+    // a length no robot has is invalid input, named by its flag (as a measurement file's would be)
+    let e = assert_fails(
+        &gough_calib(&[
+            "fk",
+            "--robot",
+            robot,
+            "--lengths",
+            "1e300,600,600,600,600,600",
+        ]),
+        2,
+    );
+    assert!(e.contains("--lengths: leg 1 would be 1e300 mm long"), "{e}");
+    // lengths of no real pose: exit 1, with --all after listing the complex modes
+    let o = gough_calib(&[
+        "fk",
+        "--robot",
+        robot,
+        "--lengths",
+        "6000,600,600,600,600,600",
+        "--all",
+    ]);
+    let e = assert_fails(&o, 1);
+    assert!(e.contains("no real assembly mode"), "{e}");
+    assert!(stdout(&o).contains("0 real, 40 complex"), "{}", stdout(&o));
+    // outside the stroke: a warning on stderr
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("stroke.toml");
+    let mut text = stdout(&gough_calib(&["robots", "--export", "nategh-agheli-2009"]));
+    text.push_str("\n[limits]\nleg_length = [450.0, 750.0]\n");
+    std::fs::write(&file, text).unwrap();
+    let o = gough_calib(&[
+        "fk",
+        "--robot",
+        file.to_str().unwrap(),
+        "--lengths",
+        "760,600,600,600,600,600",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: leg 1 760 mm outside the stroke 450..750 mm"),
+        "{err}"
+    );
 }

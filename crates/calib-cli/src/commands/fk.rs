@@ -25,19 +25,54 @@ pub fn lengths_of(args: &FkArgs, robot: &Geometry) -> Result<[f64; 6], CliError>
             ))
         })
     };
-    match (&args.lengths, &args.readings) {
-        (Some(l), None) => six(l, "--lengths"),
+    let (lengths, flag) = match (&args.lengths, &args.readings) {
+        (Some(l), None) => (six(l, "--lengths")?, "--lengths"),
         (None, Some(r)) => {
             let r = six(r, "--readings")?;
-            robot.lengths_from_readings(&r).ok_or_else(|| CliError::Inconsistent {
+            let l = robot.lengths_from_readings(&r).ok_or_else(|| CliError::Inconsistent {
                 path: args.robot.clone(),
                 problem: "--readings needs leg-sensor offsets (key `offsets`) and this robot has none; give --lengths".into(),
-            })
+            })?;
+            (l, "--readings")
         }
-        _ => Err(CliError::Usage(
-            "give either --lengths or --readings".into(),
-        )),
+        _ => {
+            return Err(CliError::Usage(
+                "give either --lengths or --readings".into(),
+            ));
+        }
+    };
+    // the same limits as a measurement file's: positive, finite, and below 1e5 mm (a larger
+    // value is a unit mistake)
+    for (j, l) in lengths.iter().enumerate() {
+        if !(l.is_finite() && *l > 0.0 && *l <= platform_model::MAX_LENGTH_MM) {
+            return Err(CliError::Usage(format!(
+                "{flag}: leg {} would be {} mm long: lengths must be positive and at most {} mm",
+                j + 1,
+                platform_model::Num(*l),
+                platform_model::Num(platform_model::MAX_LENGTH_MM)
+            )));
+        }
     }
+    Ok(lengths)
+}
+
+/// Legs outside the robot's stroke (`[limits]`), as one warning for stderr.
+fn stroke_warning(robot: &Geometry, lengths: &[f64; 6]) -> Option<String> {
+    let [lo, hi] = robot.stroke()?;
+    let outside: Vec<String> = lengths
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| **l < lo || **l > hi)
+        .map(|(j, l)| format!("leg {} {} mm", j + 1, platform_model::Num(*l)))
+        .collect();
+    (!outside.is_empty()).then(|| {
+        format!(
+            "{} outside the stroke {}..{} mm of the robot: it cannot reach such a pose",
+            outside.join(", "),
+            platform_model::Num(lo),
+            platform_model::Num(hi)
+        )
+    })
 }
 
 fn fk_error(robot: &str, e: FkError) -> CliError {
@@ -151,6 +186,9 @@ fn axis_angle(r: &nalgebra::Matrix3<f64>) -> (nalgebra::Vector3<f64>, f64) {
 pub fn run(args: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let robot = RobotSpec::new(&args.robot).load()?;
     let lengths = lengths_of(args, &robot)?;
+    if let Some(warning) = stroke_warning(&robot, &lengths) {
+        eprintln!("gough-calib: warning: {warning}");
+    }
     let w = |out: &mut dyn Write, s: String| writeln!(out, "{s}").map_err(CliError::Stdout);
     if !args.all {
         let (pose, how) = pose_near_home(&robot, &lengths, &args.robot)?;
@@ -198,7 +236,8 @@ pub fn run(args: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.json {
         let text = serde_json::to_string_pretty(&solutions_json(&all))
             .map_err(|e| CliError::Usage(e.to_string()))?;
-        return w(out, text);
+        w(out, text)?;
+        return no_real_mode(&all);
     }
     let real: Vec<_> = all.real().collect();
     w(
@@ -262,5 +301,19 @@ pub fn run(args: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if real.len() < all.solutions.len() {
         w(out, "  (complex modes: --json lists them)".into())?;
     }
-    Ok(())
+    no_real_mode(&all)
+}
+
+/// Exit 1 (after the list is printed) when no assembly mode is real: the lengths are those of no
+/// pose of this robot.
+fn no_real_mode(all: &forward_kinematics::Assembly) -> Result<(), CliError> {
+    if all.real().next().is_some() {
+        return Ok(());
+    }
+    Err(CliError::NoSolution {
+        reason: format!(
+            "no real assembly mode for these lengths ({} complex ones, listed above)",
+            all.solutions.len()
+        ),
+    })
 }
