@@ -465,6 +465,18 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         2,
     );
     assert!(e.starts_with("gough-calib: --pairs:"), "{e}");
+    // a pair given twice is refused by plan as by calibrate
+    let e = assert_fails(
+        &gough_calib(&[
+            "plan",
+            "--nominal",
+            "builtin:nategh-agheli-2009",
+            "--pairs",
+            "1-2,2-1,1-3,1-4,1-5",
+        ]),
+        2,
+    );
+    assert!(e.starts_with("gough-calib: --pairs: pair (2,1) is given twice"), "{e}");
     // a pair count that would be ignored, or is out of range, is refused
     for extra in [
         vec!["--pair-count", "6"],

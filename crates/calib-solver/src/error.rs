@@ -24,7 +24,7 @@ pub enum SolveError {
         got: usize,
     },
     /// Two blocks clamp the same two legs.
-    #[error("pair {pair} appears twice in the measurements; merge its poses into one block")]
+    #[error("pair {pair} is given twice (the same two legs, in either order): one block per pair, with all its poses")]
     DuplicatePair {
         /// The pair (as written in the second block).
         pair: ClampedPair,

@@ -631,7 +631,6 @@ fn nominal_home_frame(nominal: &Geometry, m: &Measurements) -> Result<HomeGeomet
 /// Checks the pairs of a session: at least 4 poses each, no pair twice, at least 3 pairs, every
 /// leg 2..6 free in at least 2 pairs.
 pub fn validate_pairs(m: &Measurements) -> Result<(), SolveError> {
-    let mut seen: Vec<LegSet> = Vec::new();
     for pm in &m.pairs {
         if pm.poses.len() < 4 {
             return Err(SolveError::TooFewPoses {
@@ -639,17 +638,21 @@ pub fn validate_pairs(m: &Measurements) -> Result<(), SolveError> {
                 got: pm.poses.len(),
             });
         }
-        let key = LegSet::of(&pm.pair.legs());
-        if seen.contains(&key) {
-            return Err(SolveError::DuplicatePair { pair: pm.pair });
-        }
-        seen.push(key);
     }
     validate_pair_set(&m.pairs.iter().map(|p| p.pair).collect::<Vec<_>>())
 }
 
-/// The pair-set part of [`validate_pairs`]: at least 3 pairs, every leg 2..6 free in at least 2.
+/// The pair-set part of [`validate_pairs`] (what `plan --pairs` must satisfy too): no pair twice
+/// (in either order), at least 3 pairs, every leg 2..6 free in at least 2.
 pub fn validate_pair_set(pairs: &[platform_model::ClampedPair]) -> Result<(), SolveError> {
+    let mut seen: Vec<LegSet> = Vec::new();
+    for pair in pairs {
+        let key = LegSet::of(&pair.legs());
+        if seen.contains(&key) {
+            return Err(SolveError::DuplicatePair { pair: *pair });
+        }
+        seen.push(key);
+    }
     /// Fewest pairs that determine the attachment points: each gives 2 invariants per free leg
     /// (method.md §3), and every leg needs at least 4 equations.
     const MIN_PAIRS: usize = 3;
