@@ -465,6 +465,23 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         2,
     );
     assert!(e.starts_with("gough-calib: --pairs:"), "{e}");
+    // an angle limit too tight is blamed on the flag, not on the stroke
+    let e = assert_fails(
+        &gough_calib(&[
+            "plan",
+            "--nominal",
+            "builtin:nategh-agheli-2009",
+            "--stroke",
+            "450,750",
+            "--max-angle",
+            "5",
+        ]),
+        2,
+    );
+    assert!(
+        e.starts_with("gough-calib: --max-angle: ") && e.contains("keeps it within ±5°"),
+        "{e}"
+    );
     // a pair given twice is refused by plan as by calibrate
     let e = assert_fails(
         &gough_calib(&[
@@ -476,7 +493,10 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         ]),
         2,
     );
-    assert!(e.starts_with("gough-calib: --pairs: pair (2,1) is given twice"), "{e}");
+    assert!(
+        e.starts_with("gough-calib: --pairs: pair (2,1) is given twice"),
+        "{e}"
+    );
     // a pair count that would be ignored, or is out of range, is refused
     for extra in [
         vec!["--pair-count", "6"],

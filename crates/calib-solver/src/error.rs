@@ -24,7 +24,9 @@ pub enum SolveError {
         got: usize,
     },
     /// Two blocks clamp the same two legs.
-    #[error("pair {pair} is given twice (the same two legs, in either order): one block per pair, with all its poses")]
+    #[error(
+        "pair {pair} is given twice (the same two legs, in either order): one block per pair, with all its poses"
+    )]
     DuplicatePair {
         /// The pair (as written in the second block).
         pair: ClampedPair,
@@ -432,7 +434,11 @@ pub enum PlanError {
     Nominal(#[source] ModelError),
     /// A pair cannot turn far enough within the stroke.
     #[error(
-        "pair {pair} can only turn {lo_deg:.1}°..{hi_deg:.1}° within the stroke: too little for {poses} distinct poses"
+        "pair {pair} can only turn {lo_deg:.1}°..{hi_deg:.1}° within the stroke{}: too little for {poses} distinct poses at least {separation_deg}° from home and from each other",
+        match .max_angle_deg {
+            Some(a) => format!(", and the angle limit (--max-angle) keeps it within ±{}°", Num(*a)),
+            None => String::new(),
+        }
     )]
     PairCannotTurn {
         /// The pair.
@@ -443,6 +449,10 @@ pub enum PlanError {
         hi_deg: f64,
         /// Poses requested.
         poses: usize,
+        /// The angle cap, when it is narrower than the reachable interval (degrees).
+        max_angle_deg: Option<f64>,
+        /// Smallest angle from home and between poses (degrees).
+        separation_deg: f64,
     },
     /// The pairs would be refused by the calibration.
     #[error("{0}")]

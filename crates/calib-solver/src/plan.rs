@@ -336,6 +336,8 @@ impl Round<'_> {
                 lo_deg: iv.lo.to_degrees(),
                 hi_deg: iv.hi.to_degrees(),
                 poses: self.opts.poses_per_pair,
+                max_angle_deg: (cap < -iv.lo || cap < iv.hi).then_some(self.opts.max_angle_deg),
+                separation_deg: self.opts.min_separation_deg,
             }),
         }
     }

@@ -157,6 +157,10 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
             calib_solver::PlanError::TooFewPoses { .. } => "--poses".to_string(),
             calib_solver::PlanError::Noise { .. } => "--noise".to_string(),
             calib_solver::PlanError::NominalError { .. } => "--nominal-error".to_string(),
+            calib_solver::PlanError::PairCannotTurn {
+                max_angle_deg: Some(_),
+                ..
+            } => "--max-angle".to_string(),
             _ => args.nominal.clone(),
         },
         source: e,
