@@ -15,7 +15,9 @@ use crate::error::CliError;
 /// symbolic links). Inputs that do not exist as files (e.g. `builtin:NAME`) cannot be overwritten
 /// and are skipped.
 pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> {
-    target(output)?;
+    // checked before any work, so that a long run does not end on a path it cannot write
+    let real = target(output)?;
+    existing_dir(output, &real)?;
     let Some(out) = resolve(output) else {
         return Ok(());
     };
@@ -64,13 +66,36 @@ fn target(path: &Path) -> Result<PathBuf, CliError> {
         Ok(m) if m.file_type().is_symlink() => match fs::canonicalize(path) {
             Ok(real) if real.is_file() => Ok(real),
             Ok(_) => Err(refuse("a link to something that is not a regular file")),
-            // a dangling link: writing would replace the link by a file
-            Err(_) => Err(refuse("a link to nothing")),
+            // a dangling link (or one into a pipe, as /dev/stdout may be): writing would
+            // replace the link by a file
+            Err(_) => Err(refuse(
+                "a link that leads to no file (dangling, or into a pipe)",
+            )),
         },
         Ok(m) if m.is_file() => Ok(path.to_path_buf()),
         Ok(m) if m.is_dir() => Err(refuse("a directory")),
         Ok(_) => Err(refuse("not a regular file (a device, FIFO or socket)")),
     }
+}
+
+/// The directory the output `real` (the target of `path`) goes to, which must exist.
+fn existing_dir<'a>(path: &Path, real: &'a Path) -> Result<&'a Path, CliError> {
+    let dir = parent_dir(real);
+    if dir.is_dir() {
+        return Ok(dir);
+    }
+    Err(CliError::Write {
+        path: path.display().to_string(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("directory {} does not exist", dir.display()),
+        ),
+    })
+}
+
+/// Whether two output paths designate the same file (after resolving `.`, `..` and links).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    a == b || matches!((resolve(a), resolve(b)), (Some(x), Some(y)) if x == y)
 }
 
 /// Writes `contents` to `path` atomically: the target is either untouched or holds all of
@@ -82,15 +107,8 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
         source,
     };
     let real = target(path)?;
+    let dir = existing_dir(path, &real)?;
     let path = real.as_path();
-    let dir = parent_dir(path);
-    if !dir.is_dir() {
-        let missing = format!("directory {} does not exist", dir.display());
-        return Err(err(std::io::Error::new(
-            std::io::ErrorKind::NotFound,
-            missing,
-        )));
-    }
     let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(err)?;
     tmp.write_all(contents).map_err(err)?;
     let permissions = match fs::metadata(path) {

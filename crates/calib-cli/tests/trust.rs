@@ -465,6 +465,32 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         2,
     );
     assert!(e.starts_with("gough-calib: --pairs:"), "{e}");
+    // an output into a missing directory is refused before any work (no report on stdout)
+    let o = gough_calib(&[
+        "plan",
+        "--nominal",
+        "builtin:nategh-agheli-2009",
+        "-o",
+        "no-such-directory/p.toml",
+    ]);
+    let e = assert_fails(&o, 2);
+    assert!(
+        e.contains("directory no-such-directory does not exist"),
+        "{e}"
+    );
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    // study's two outputs are compared as files, not as strings
+    let dir = tempfile::tempdir().unwrap();
+    let e = assert_fails(
+        &gough_calib_in(
+            dir.path(),
+            &[
+                "study", "--trials", "1", "--csv", "x.csv", "--svg", "./x.csv", "--quiet",
+            ],
+        ),
+        2,
+    );
+    assert!(e.contains("--csv and --svg are the same file"), "{e}");
     // an angle limit too tight is blamed on the flag, not on the stroke
     let e = assert_fails(
         &gough_calib(&[

@@ -110,7 +110,7 @@ impl Config {
             }
             _ => {}
         }
-        if args.csv == args.svg {
+        if crate::output::same_file(&args.csv, &args.svg) {
             return usage(format!(
                 "--csv and --svg are the same file {}",
                 args.csv.display()
