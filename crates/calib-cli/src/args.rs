@@ -1,5 +1,7 @@
 //! The raw command line, as clap parses it. Nothing here is validated beyond types: each command
-//! module turns its arguments into a checked configuration before doing anything.
+//! module turns its arguments into a checked configuration before doing anything. Every numeric
+//! argument accepts a leading minus (`allow_negative_numbers`): `--noise -1` or `--show -1` is then
+//! read as a value and refused with its reason, not taken for an unknown flag.
 //!
 //! To add a subcommand: add a variant with its `XxxArgs` struct here, a module
 //! `commands/xxx.rs` with `pub fn run(args: &XxxArgs, out: &mut dyn Write) -> Result<(), CliError>`,
@@ -88,6 +90,7 @@ pub struct PlanArgs {
     pub readings: bool,
     /// With --readings and no --pairs: how many pairs to choose (default 6).
     #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true)]
     pub pair_count: Option<usize>,
     /// How far (mm) the real robot may be from the nominal: every commanded length must be
     /// reachable, and every leg stay within the stroke, on any robot that close.
@@ -96,6 +99,7 @@ pub struct PlanArgs {
     pub nominal_error: f64,
     /// Poses per pair (at least 4).
     #[arg(long, value_name = "N", default_value_t = 4)]
+    #[arg(allow_negative_numbers = true)]
     pub poses: usize,
     /// Print JSON instead of the report.
     #[arg(long)]
@@ -110,6 +114,7 @@ pub struct PlanArgs {
 pub struct DemoArgs {
     /// Monte-Carlo trials for the noisy case.
     #[arg(long, value_name = "N", default_value_t = 200)]
+    #[arg(allow_negative_numbers = true)]
     pub trials: u64,
     /// Print JSON instead of the table.
     #[arg(long)]
@@ -148,9 +153,11 @@ pub struct StudyArgs {
     pub noise: Vec<f64>,
     /// Trials per noise level.
     #[arg(long, value_name = "N", default_value_t = 100)]
+    #[arg(allow_negative_numbers = true)]
     pub trials: u64,
     /// Seed of the first trial.
     #[arg(long, value_name = "SEED", default_value_t = 1)]
+    #[arg(allow_negative_numbers = true)]
     pub seed: u64,
     /// CSV of every trial.
     #[arg(long, value_name = "CSV", default_value = "study.csv")]
@@ -160,6 +167,7 @@ pub struct StudyArgs {
     pub svg: PathBuf,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
+    #[arg(allow_negative_numbers = true)]
     pub threads: Option<usize>,
     /// No progress bar even on a terminal.
     #[arg(long)]
@@ -194,6 +202,7 @@ pub struct CalibrateArgs {
     pub clamp_tolerance: f64,
     /// How many alternative candidates the report lists.
     #[arg(long, value_name = "N", default_value_t = 5)]
+    #[arg(allow_negative_numbers = true)]
     pub show: usize,
     /// Refuse (exit 1) a calibration whose predicted RMS error of the points exceeds this (mm).
     #[arg(long, value_name = "MM", default_value_t = 25.0)]

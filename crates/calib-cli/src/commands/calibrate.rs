@@ -73,7 +73,7 @@ impl Config {
         }
         if !args.clamp_tolerance.is_finite() || args.clamp_tolerance < 0.0 {
             return Err(CliError::Usage(format!(
-                "--clamp-tolerance must be >= 0, got {}",
+                "--clamp-tolerance must be a finite number of mm >= 0, got {}",
                 platform_model::Num(args.clamp_tolerance)
             )));
         }
