@@ -37,7 +37,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if !cal.model.identified_legs().contains(Leg::ONE) {
         return Err("a1 was not identified".into());
     }
-    let calibrated = cal.best().geometry.to_geometry("calibrated")?;
+    // without offsets, like the nominal below: both models then command lengths, and only their
+    // geometry is compared (the calibration from lengths copies the nominal's offsets, which would
+    // make `accuracy` command readings through them)
+    let home = cal.best().geometry.to_geometry("calibrated")?;
+    let calibrated = Geometry::new("calibrated", *home.base(), *home.platform(), *home.home())?;
     let plain = Geometry::new(
         "nominal-lengths",
         *nominal.base(),

@@ -403,7 +403,7 @@ pub fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<(), CliError> {
             ))
     ))?;
     t.line("The paper's noisy figures are within a factor of a few of our bound on a different robot and unknown")?;
-    t.line("poses: consistent with an efficient estimator at wide angles (method.md §6).")?;
+    t.line("poses: consistent with an efficient estimator at wide angles (docs/results.md §4, the bound against the angles).")?;
     t.line("")?;
     t.line("The real robot: its sensors read length − offset, and its offsets (Nategh & Agheli's identified values,")?;
     t.line("up to 4.4 mm from the nominal 604.8652 mm) are unknowns too. Six pairs, (1,2)..(1,5), (2,3), (4,5), four")?;
