@@ -196,6 +196,17 @@ pub enum ModelError {
         /// (e.g. "give the pose angles in degrees, or `driven` and `lengths`").
         hint: Option<&'static str>,
     },
+    /// A required key is missing, and a key of that name stands elsewhere in the file (typically
+    /// below a table header that captured it: every key after `[name]` belongs to that table).
+    #[error(
+        "missing key `{key}`; the file has `{found}`: a table header above it (`[...]`) makes it part of that table; move it above the first table header or into the right one"
+    )]
+    MisplacedKey {
+        /// Path of the missing key.
+        key: String,
+        /// Path of the key of the same name that was found.
+        found: String,
+    },
     /// Unknown built-in robot name.
     #[error("unknown built-in robot `{name}` (known: {known})")]
     UnknownBuiltin {
@@ -557,7 +568,9 @@ impl ModelError {
     /// ```
     pub fn key(&self) -> Option<&str> {
         match self {
-            ModelError::InvalidKey { key, .. } | ModelError::MissingKey { key, .. } => Some(key),
+            ModelError::InvalidKey { key, .. }
+            | ModelError::MissingKey { key, .. }
+            | ModelError::MisplacedKey { key, .. } => Some(key),
             _ => None,
         }
     }
@@ -576,6 +589,7 @@ impl ModelError {
         match self {
             ModelError::InvalidKey { .. }
             | ModelError::MissingKey { .. }
+            | ModelError::MisplacedKey { .. }
             | ModelError::Syntax { .. }
             | ModelError::Io { .. } => self,
             other => ModelError::InvalidKey {

@@ -29,6 +29,42 @@ pub(crate) enum Keys {
     Tables(&'static [(&'static str, Keys)]),
 }
 
+/// A [`ModelError::MissingKey`] turned into [`ModelError::MisplacedKey`] when a key of the same
+/// name stands at another path of `text` (e.g. `home` written after a `[extra]` header is
+/// `extra.home`); any other error unchanged.
+pub(crate) fn misplaced(e: ModelError, text: &str) -> ModelError {
+    let ModelError::MissingKey { key, .. } = &e else {
+        return e;
+    };
+    let Ok(table) = text.parse::<toml::Table>() else {
+        return e;
+    };
+    let name = key.rsplit('.').next().unwrap_or(key);
+    match find_key(&table, "", name, key) {
+        Some(found) => ModelError::MisplacedKey {
+            key: key.clone(),
+            found,
+        },
+        None => e,
+    }
+}
+
+/// The path of the first key called `name` below `table` whose path is not `except`.
+fn find_key(table: &toml::Table, prefix: &str, name: &str, except: &str) -> Option<String> {
+    for (k, v) in table {
+        let path = format!("{prefix}{k}");
+        if k == name && path != except {
+            return Some(path);
+        }
+        if let Some(t) = v.as_table()
+            && let Some(p) = find_key(t, &format!("{path}."), name, except)
+        {
+            return Some(p);
+        }
+    }
+    None
+}
+
 /// One warning per key of `text` that is not in `known`.
 pub(crate) fn unknown_keys(
     text: &str,

@@ -8,7 +8,7 @@ use crate::error::{KeyProblem, ModelError};
 use crate::leg::Leg;
 use crate::pair::ClampedPair;
 
-use super::keys::{Keys, unknown_keys};
+use super::keys::{Keys, misplaced, unknown_keys};
 use super::values::{
     MAX_LENGTH_MM, degrees_for, driven_leg, first_repeat, fmt_list, invalid, length, pair_blocks,
     syntax, too_large, write_comments,
@@ -446,7 +446,15 @@ fn parse_motion(key: &str, pair: ClampedPair, rp: &RawProtocolPair) -> Result<Mo
 /// assert_eq!(typo.value.noise, Noise::None);
 /// assert_eq!(typo.warnings[0].to_string(), "unknown key `nosie` ignored (known: noise, seed, record, pair)");
 /// ```
-pub fn parse_protocol(text: &str, _opts: &ParseOptions) -> Result<Parsed<Protocol>, ModelError> {
+pub fn parse_protocol(text: &str, opts: &ParseOptions) -> Result<Parsed<Protocol>, ModelError> {
+    parse_protocol_unchecked(text, opts).map_err(|e| misplaced(e, text))
+}
+
+/// [`parse_protocol`] without the search for a misplaced key.
+fn parse_protocol_unchecked(
+    text: &str,
+    _opts: &ParseOptions,
+) -> Result<Parsed<Protocol>, ModelError> {
     let raw: RawProtocol = toml::from_str(text).map_err(|e| syntax(e, text))?;
     let warnings = unknown_keys(text, PROTOCOL_KEYS)?;
     let noise = match &raw.noise {
