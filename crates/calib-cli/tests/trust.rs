@@ -81,6 +81,13 @@ fn every_mistake_in_the_corpus_is_refused_with_its_message() {
     }
 }
 
+/// `plan` on the built-in nominal with `extra` arguments, which must fail with exit 2: its message.
+fn plan_fails(extra: &[&str]) -> String {
+    let mut args = vec!["plan", "--nominal", "builtin:nategh-agheli-2009"];
+    args.extend(extra);
+    assert_fails(&gough_calib(&args), 2)
+}
+
 fn json(o: &std::process::Output) -> Value {
     serde_json::from_str(&stdout(o)).expect("the JSON report parses")
 }
@@ -308,38 +315,34 @@ fn outputs_never_replace_devices_and_a_failed_report_writes_nothing() {
         2,
     );
     assert!(e.contains("not a regular file"), "{e}");
-    // stdout closed: the report fails, the robot file is not written
+    // stdout full: the report fails, the robot file is not written (nor accuracy's SVG map)
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("robot.toml");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gough-calib"))
-        .args([
-            "calibrate",
-            "--nominal",
-            s(&data.join("good/robot.toml")),
-            "--measurements",
-            s(&m),
-            "-o",
-            s(&out),
-        ])
-        .stdout(
-            fs::File::open("/dev/full").map_or(std::process::Stdio::null(), |_| {
-                std::process::Stdio::from(
-                    fs::OpenOptions::new()
-                        .write(true)
-                        .open("/dev/full")
-                        .unwrap(),
-                )
-            }),
-        )
-        .output()
-        .unwrap();
-    if Path::new("/dev/full").exists() {
-        assert_eq!(o.status.code(), Some(2), "{}", support::stderr(&o));
-        assert!(!out.exists(), "written although the report failed");
-        // likewise accuracy's SVG map
-        let map = dir.path().join("map.svg");
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gough-calib"))
-            .args([
+    let map = dir.path().join("map.svg");
+    let good = mistakes().join("sigma-understated.toml");
+    ok(&gough_calib(&[
+        "calibrate",
+        "--nominal",
+        "builtin:nategh-agheli-2009",
+        "--measurements",
+        s(&good),
+    ]));
+    for (args, file) in [
+        (
+            // a session that calibrates (the file of good/ has too few poses to get that far)
+            vec![
+                "calibrate",
+                "--nominal",
+                "builtin:nategh-agheli-2009",
+                "--measurements",
+                s(&good),
+                "-o",
+                s(&out),
+            ],
+            &out,
+        ),
+        (
+            vec![
                 "accuracy",
                 "--truth",
                 "builtin:nategh-agheli-2009-measured",
@@ -347,19 +350,35 @@ fn outputs_never_replace_devices_and_a_failed_report_writes_nothing() {
                 "builtin:nategh-agheli-2009",
                 "--svg",
                 s(&map),
-            ])
-            .stdout(
-                fs::OpenOptions::new()
-                    .write(true)
-                    .open("/dev/full")
-                    .unwrap(),
-            )
-            .output()
-            .unwrap();
+            ],
+            &map,
+        ),
+    ] {
+        let Some(o) = into_full_stdout(&args) else {
+            return; // no /dev/full on this system
+        };
         assert_eq!(o.status.code(), Some(2), "{}", support::stderr(&o));
-        assert!(support::stderr(&o).contains("standard output"));
-        assert!(!map.exists(), "SVG written although the report failed");
+        assert!(
+            support::stderr(&o).contains("standard output"),
+            "{}",
+            support::stderr(&o)
+        );
+        assert!(
+            !file.exists(),
+            "{} written although the report failed",
+            args[0]
+        );
     }
+}
+
+/// Runs the binary with its standard output on `/dev/full` (every write fails), if it exists.
+fn into_full_stdout(args: &[&str]) -> Option<std::process::Output> {
+    let full = fs::OpenOptions::new().write(true).open("/dev/full").ok()?;
+    std::process::Command::new(env!("CARGO_BIN_EXE_gough-calib"))
+        .args(args)
+        .stdout(std::process::Stdio::from(full))
+        .output()
+        .ok()
 }
 
 #[test]
@@ -433,16 +452,7 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         "{e}"
     );
     // negative numbers are values, not unknown flags
-    let e = assert_fails(
-        &gough_calib(&[
-            "plan",
-            "--nominal",
-            "builtin:nategh-agheli-2009",
-            "--noise",
-            "-1",
-        ]),
-        2,
-    );
+    let e = plan_fails(&["--noise", "-1"]);
     assert!(
         e.contains("--noise must be a positive number of mm, got -1"),
         "{e}"
@@ -454,16 +464,7 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
     );
     assert!(e.contains("1e300") && !e.contains("000000000"), "{e}");
     // a refused pair list is blamed on --pairs
-    let e = assert_fails(
-        &gough_calib(&[
-            "plan",
-            "--nominal",
-            "builtin:nategh-agheli-2009",
-            "--pairs",
-            "1-2,1-3",
-        ]),
-        2,
-    );
+    let e = plan_fails(&["--pairs", "1-2,1-3"]);
     assert!(e.starts_with("gough-calib: --pairs:"), "{e}");
     // an output into a missing directory is refused before any work (no report on stdout)
     let o = gough_calib(&[
@@ -491,38 +492,26 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         2,
     );
     assert!(e.contains("--csv and --svg are the same file"), "{e}");
-    // an angle limit too tight is blamed on the flag, not on the stroke
-    let e = assert_fails(
-        &gough_calib(&[
-            "plan",
-            "--nominal",
-            "builtin:nategh-agheli-2009",
-            "--stroke",
-            "450,750",
-            "--max-angle",
-            "5",
-        ]),
-        2,
-    );
-    assert!(
-        e.starts_with("gough-calib: --max-angle: ") && e.contains("keeps it within ±5°"),
-        "{e}"
-    );
-    // a pair given twice is refused by plan as by calibrate
-    let e = assert_fails(
-        &gough_calib(&[
-            "plan",
-            "--nominal",
-            "builtin:nategh-agheli-2009",
-            "--pairs",
-            "1-2,2-1,1-3,1-4,1-5",
-        ]),
-        2,
-    );
-    assert!(
-        e.starts_with("gough-calib: --pairs: pair (2,1) is given twice"),
-        "{e}"
-    );
+    // plan blames the flag to change: an angle limit too tight (not the stroke), a pair given
+    // twice (refused by plan as by calibrate)
+    for (extra, start, fragment) in [
+        (
+            &["--stroke", "450,750", "--max-angle", "5"][..],
+            "gough-calib: --max-angle: pair (1,2) can only turn",
+            "the angle limit (--max-angle) keeps it within ±5°",
+        ),
+        (
+            &["--pairs", "1-2,2-1,1-3,1-4,1-5"][..],
+            "gough-calib: --pairs: pair (2,1) is given twice",
+            "one block per pair",
+        ),
+    ] {
+        let e = plan_fails(extra);
+        assert!(
+            e.starts_with(start) && e.contains(fragment),
+            "{extra:?}: {e}"
+        );
+    }
     // a pair count that would be ignored, or is out of range, is refused
     for extra in [
         vec!["--pair-count", "6"],
@@ -536,9 +525,7 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         vec!["--readings", "--pair-count", "3"],
         vec!["--readings", "--pair-count", "16"],
     ] {
-        let mut args = vec!["plan", "--nominal", "builtin:nategh-agheli-2009"];
-        args.extend(&extra);
-        let e = assert_fails(&gough_calib(&args), 2);
+        let e = plan_fails(&extra);
         assert!(e.starts_with("gough-calib: --pair-count"), "{extra:?}: {e}");
     }
     // a thread count that would only exhaust the machine is refused before any thread starts
