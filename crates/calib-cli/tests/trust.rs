@@ -480,6 +480,33 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         "{e}"
     );
     assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    // a study whose every trial calibrate would refuse as invalid input is refused up front,
+    // blaming the protocol, and writes nothing
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(
+        dir.path().join("two.toml"),
+        "[[pair]]\nclamped = [1, 2]\nangles = [-60, -25, 30, 65]\n[[pair]]\nclamped = [1, 3]\nangles = [-60, -25, 30, 65]\n",
+    )
+    .unwrap();
+    let e = assert_fails(
+        &gough_calib_in(
+            dir.path(),
+            &[
+                "study",
+                "--protocol",
+                "two.toml",
+                "--trials",
+                "2",
+                "--quiet",
+            ],
+        ),
+        2,
+    );
+    assert!(
+        e.starts_with("gough-calib: two.toml: 2 clamped pair(s) given"),
+        "{e}"
+    );
+    assert!(!dir.path().join("study.csv").exists() && !dir.path().join("study.svg").exists());
     // study's two outputs are compared as files, not as strings
     let dir = tempfile::tempdir().unwrap();
     let e = assert_fails(

@@ -11,10 +11,10 @@ use std::ops::Range;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use calib_solver::CalibrationOptions;
 use calib_solver::montecarlo::{TrialOutcome, cramer_rao, trial};
+use calib_solver::{CalibrationOptions, calibrate_unchecked};
 use indicatif::{ProgressBar, ProgressStyle};
-use platform_model::{Noise, Protocol};
+use platform_model::{Noise, Protocol, simulate};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -179,6 +179,34 @@ pub fn compute(config: &Config) -> Result<Vec<Level>, CliError> {
         Some(p) => input::load_protocol(p)?,
         None => Protocol::paper(&DEMO_ANGLES, Noise::None, config.seed),
     };
+    let protocol_name = config
+        .protocol
+        .as_ref()
+        .map_or("the built-in protocol".to_string(), |p| {
+            p.display().to_string()
+        });
+    // before the long run: the truth must follow the protocol (a robot without offsets cannot
+    // record readings: the robot is to blame; the protocol for the rest), and the session it
+    // gives must be one calibrate accepts (pair rules, a nominal with offsets for readings, ...):
+    // what would fail every trial is invalid input, exit 2
+    let first = simulate(&truth, &base).map_err(|e| match e {
+        platform_model::ModelError::NoOffsets { .. } => {
+            CliError::input(config.truth.to_string(), e)
+        }
+        _ => CliError::input(&protocol_name, e),
+    })?;
+    if let Err(e) = calibrate_unchecked(
+        &nominal,
+        &first.measurements,
+        &CalibrationOptions::default(),
+    ) && e.is_invalid_input()
+    {
+        return Err(CliError::solve(
+            &config.nominal.to_string(),
+            &protocol_name,
+            e,
+        ));
+    }
     // the bound first: a protocol the truth cannot follow fails here, before the long run
     let crbs = config
         .noise
