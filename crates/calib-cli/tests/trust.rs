@@ -532,6 +532,12 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
             "gough-calib: --pairs: pair (2,1) is given twice",
             "one block per pair",
         ),
+        // a large nominal error: the message says what the margins left of the interval
+        (
+            &["--stroke", "450,750", "--nominal-error", "25"][..],
+            "gough-calib: builtin:nategh-agheli-2009: pair (1,3) can only turn",
+            "less 50 mm at each end (for the nominal's error, --nominal-error); driving leg 6",
+        ),
     ] {
         let e = plan_fails(extra);
         assert!(

@@ -434,10 +434,25 @@ pub enum PlanError {
     Nominal(#[source] ModelError),
     /// A pair cannot turn far enough within the stroke.
     #[error(
-        "pair {pair} can only turn {lo_deg:.1}°..{hi_deg:.1}° within the stroke{}: too little for {poses} distinct poses at least {separation_deg}° from home and from each other",
+        "pair {pair} can only turn {lo_deg:.1}°..{hi_deg:.1}° within the stroke{}{}{}: too little for {poses} distinct poses at least {separation_deg}° from home and from each other",
+        if *.stroke_margin_mm > 0.0 {
+            format!(" less {} mm at each end (for the nominal's error, --nominal-error)", Num(*.stroke_margin_mm))
+        } else {
+            String::new()
+        },
         match .max_angle_deg {
             Some(a) => format!(", and the angle limit (--max-angle) keeps it within ±{}°", Num(*a)),
             None => String::new(),
+        },
+        match .driven {
+            Some((leg, l, h)) => format!(
+                "; driving leg {leg}, the free leg that goes furthest, covers only {l:.1}°..{h:.1}° while keeping {} mm from the ends of its travel and away from its turning points",
+                Num(*.travel_margin_mm)
+            ),
+            None => format!(
+                "; no free leg can drive it from home while keeping {} mm from the ends of its travel",
+                Num(*.travel_margin_mm)
+            ),
         }
     )]
     PairCannotTurn {
@@ -451,6 +466,12 @@ pub enum PlanError {
         poses: usize,
         /// The angle cap, when it is narrower than the reachable interval (degrees).
         max_angle_deg: Option<f64>,
+        /// How far inside the stroke ends every leg was kept (mm).
+        stroke_margin_mm: f64,
+        /// The best leg to drive and the interval it covers (degrees), if any.
+        driven: Option<(Leg, f64, f64)>,
+        /// How far from the ends of the driven leg's travel it was kept (mm).
+        travel_margin_mm: f64,
         /// Smallest angle from home and between poses (degrees).
         separation_deg: f64,
     },

@@ -338,6 +338,13 @@ impl Round<'_> {
                 poses: self.opts.poses_per_pair,
                 max_angle_deg: (cap < -iv.lo || cap < iv.hi).then_some(self.opts.max_angle_deg),
                 separation_deg: self.opts.min_separation_deg,
+                stroke_margin_mm: if self.stroke.is_some() {
+                    self.margin_mm
+                } else {
+                    0.0
+                },
+                driven: best.map(|(_, l, h, leg)| (leg, l.to_degrees(), h.to_degrees())),
+                travel_margin_mm: length_margin,
             }),
         }
     }
@@ -530,10 +537,25 @@ fn check_executable(
             None => r,
         };
         if let Err(e) = simulate(&r, &protocol) {
-            return Some(e.to_string());
+            return Some(pose_failure(&protocol, e));
         }
     }
     None
+}
+
+/// A simulation failure of a plan's protocol in the plan's terms: `pair (1,2), pose 4: …` rather
+/// than the protocol key `pair[0].lengths[3]` (there is no protocol file yet).
+fn pose_failure(protocol: &Protocol, e: platform_model::ModelError) -> String {
+    if let platform_model::ModelError::InvalidKey { key, problem } = &e {
+        let index = |s: &str| -> Option<usize> { s.split(']').next()?.parse().ok() };
+        let mut parts = key.split('[').skip(1);
+        if let (Some(i), Some(j)) = (parts.next().and_then(index), parts.next().and_then(index))
+            && let Some(pair) = protocol.pairs.get(i)
+        {
+            return format!("pair {}, pose {}: {problem}", pair.pair, j + 1);
+        }
+    }
+    e.to_string()
 }
 
 /// Designs the experiment on the nominal geometry.
