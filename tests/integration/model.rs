@@ -1337,7 +1337,7 @@ stroke = 3
         warnings,
         [
             "unknown key `noise.sigam` ignored (known: kind, amplitude, sigma)",
-            "unknown key `nosie` ignored (known: noise, seed, record, pair)",
+            "unknown key `nosie` ignored (known: units, noise, seed, record, pair)",
             "unknown key `pair[0].lenghts` ignored (known: clamped, angles, driven, lengths)",
         ]
     );

@@ -10,12 +10,13 @@ use crate::pair::ClampedPair;
 
 use super::keys::{Keys, misplaced, unknown_keys};
 use super::values::{
-    MAX_LENGTH_MM, degrees_for, driven_leg, first_repeat, fmt_list, invalid, length, pair_blocks,
+    MAX_LENGTH_MM, check_units, degrees_for, driven_leg, first_repeat, fmt_list, invalid, length, pair_blocks,
     syntax, too_large, write_comments,
 };
 use super::{ParseOptions, Parsed};
 
 pub(crate) const PROTOCOL_KEYS: &[(&str, Keys)] = &[
+    ("units", Keys::Value),
     (
         "noise",
         Keys::Table(&[
@@ -210,6 +211,7 @@ struct RawProtocolPair {
 
 #[derive(Debug, Deserialize)]
 struct RawProtocol {
+    units: Option<String>,
     noise: Option<RawNoise>,
     seed: Option<i64>,
     record: Option<String>,
@@ -444,7 +446,7 @@ fn parse_motion(key: &str, pair: ClampedPair, rp: &RawProtocolPair) -> Result<Mo
 /// assert!(matches!(err.key_problem(), Some(KeyProblem::AngleAtHome { .. })));
 /// let typo = parse_protocol("nosie = { kind = \"uniform\", amplitude = 0.001 }\n[[pair]]\nclamped = [1, 2]\nangles = [10, 20]\n", &o).unwrap();
 /// assert_eq!(typo.value.noise, Noise::None);
-/// assert_eq!(typo.warnings[0].to_string(), "unknown key `nosie` ignored (known: noise, seed, record, pair)");
+/// assert_eq!(typo.warnings[0].to_string(), "unknown key `nosie` ignored (known: units, noise, seed, record, pair)");
 /// ```
 pub fn parse_protocol(text: &str, opts: &ParseOptions) -> Result<Parsed<Protocol>, ModelError> {
     parse_protocol_unchecked(text, opts).map_err(|e| misplaced(e, text))
@@ -457,6 +459,8 @@ fn parse_protocol_unchecked(
 ) -> Result<Parsed<Protocol>, ModelError> {
     let raw: RawProtocol = toml::from_str(text).map_err(|e| syntax(e, text))?;
     let warnings = unknown_keys(text, PROTOCOL_KEYS)?;
+    // the noise and the driven lengths are lengths: millimetres, as in every file
+    check_units(&raw.units)?;
     let noise = match &raw.noise {
         None => Noise::None,
         Some(n) => parse_noise(n)?,
