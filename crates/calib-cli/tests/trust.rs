@@ -507,6 +507,9 @@ fn messages_blame_the_right_file_and_read_like_numbers() {
         "{e}"
     );
     assert!(!dir.path().join("study.csv").exists() && !dir.path().join("study.svg").exists());
+    // a demo of no trials would print statistics of nothing
+    let e = assert_fails(&gough_calib(&["demo", "--trials", "0"]), 2);
+    assert!(e.contains("--trials must be at least 1"), "{e}");
     // study's two outputs are compared as files, not as strings
     let dir = tempfile::tempdir().unwrap();
     let e = assert_fails(

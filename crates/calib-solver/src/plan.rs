@@ -635,10 +635,20 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, PlanError> {
             ));
         }
         if predicted.rms_base() > opts.useful_mm {
+            // what drives the error, so that the user can see which lever is theirs
+            let narrowest = pairs_plan
+                .iter()
+                .map(|p| p.angles.iter().fold(0.0f64, |m, a| m.max(a.abs())))
+                .fold(f64::INFINITY, f64::min)
+                .to_degrees();
             warnings.push(format!(
-                "predicted RMS error of the base points is {:.3} mm at {} mm noise: this plan cannot reach a useful accuracy (the pose angles are too small: the error grows roughly like 1/θ⁴); widen the stroke or the angles",
+                "predicted RMS error of the base points is {:.3} mm at {} mm noise: this plan cannot reach a useful accuracy ({} mm). The error is proportional to the noise ({:.3} mm at 0.001 mm), falls roughly like 1/θ⁴ with the pose angles (the narrowest pair here turns at most {:.1}°) and with more pairs ({} here): lower the noise, widen the stroke or the angles, or add pairs",
                 predicted.rms_base(),
-                opts.noise_amplitude
+                platform_model::Num(opts.noise_amplitude),
+                platform_model::Num(opts.useful_mm),
+                predicted.rms_base() * 0.001 / opts.noise_amplitude,
+                narrowest,
+                pairs_plan.len()
             ));
         }
         return Ok(Plan {

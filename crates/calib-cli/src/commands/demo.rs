@@ -328,6 +328,10 @@ fn paper_errors(p: [f64; 2]) -> Errors {
 
 /// Runs `demo`.
 pub fn run(args: &DemoArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if args.trials == 0 {
+        // the Monte-Carlo rows would be statistics of nothing
+        return Err(CliError::Usage("--trials must be at least 1".into()));
+    }
     let start = std::time::Instant::now();
     let r = compute(args.trials)?;
     let accuracy = crate::commands::accuracy::calibrated_vs_nominal(&DEMO_ANGLES, PAPER_NOISE, 1)?;

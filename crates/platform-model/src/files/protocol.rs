@@ -10,8 +10,8 @@ use crate::pair::ClampedPair;
 
 use super::keys::{Keys, misplaced, unknown_keys};
 use super::values::{
-    MAX_LENGTH_MM, check_units, degrees_for, driven_leg, first_repeat, fmt_list, invalid, length, pair_blocks,
-    syntax, too_large, write_comments,
+    MAX_LENGTH_MM, check_units, degrees_for, driven_leg, first_repeat, fmt_list, invalid, length,
+    pair_blocks, syntax, too_large, write_comments,
 };
 use super::{ParseOptions, Parsed};
 
