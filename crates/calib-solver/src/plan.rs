@@ -121,6 +121,8 @@ pub struct Plan {
     pub predicted: PointStd,
     /// The stroke margin (mm) the plan keeps for the nominal's error.
     pub stroke_margin_mm: f64,
+    /// The leg stroke the plan was made for (`None`: none known, only the angle limit).
+    pub stroke: Option<[f64; 2]>,
     /// Robots within the nominal's error the plan was checked to run on.
     pub checked_robots: usize,
     /// What the user should know.
@@ -518,6 +520,7 @@ fn check_executable(
             condition: 0.0,
         },
         stroke_margin_mm: 0.0,
+        stroke: None,
         checked_robots: 0,
         warnings: Vec::new(),
     };
@@ -657,6 +660,7 @@ pub fn plan(nominal: &Geometry, opts: &PlanOptions) -> Result<Plan, PlanError> {
             sigma,
             predicted,
             stroke_margin_mm: r.margin_mm,
+            stroke,
             checked_robots: opts.robustness_trials,
             warnings,
         });

@@ -66,11 +66,18 @@ fn write_report(nominal: &str, p: &Plan, noise: f64, out: &mut dyn Write) -> std
             .rms_offsets()
             .map_or(String::new(), |o| format!(", offsets {o:.3e} mm"))
     )?;
-    writeln!(
-        out,
-        "executable: checked on {} robots within the nominal's error (stroke margin {:.1} mm)",
-        p.checked_robots, p.stroke_margin_mm
-    )?;
+    match p.stroke {
+        Some(_) => writeln!(
+            out,
+            "executable: checked on {} robots within the nominal's error (stroke margin {:.1} mm)",
+            p.checked_robots, p.stroke_margin_mm
+        )?,
+        None => writeln!(
+            out,
+            "executable: checked on {} robots within the nominal's error (no stroke known: every commanded length reachable)",
+            p.checked_robots
+        )?,
+    }
     for w in &p.warnings {
         writeln!(out, "warning: {w}")?;
     }
