@@ -73,7 +73,7 @@ pub enum CliError {
         path: String,
         /// What the planner said.
         #[source]
-        source: calib_solver::PlanError,
+        source: Box<calib_solver::PlanError>,
     },
     /// The input was valid but no result could be produced; the reason says why.
     #[error("no solution: {reason}")]

@@ -170,7 +170,7 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write) -> Result<(), CliError> {
             } => "--max-angle".to_string(),
             _ => args.nominal.clone(),
         },
-        source: e,
+        source: Box::new(e),
     })?;
     // the report first, the protocol file last: nothing is written if the report cannot be
     if args.json {
