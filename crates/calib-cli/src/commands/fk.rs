@@ -202,34 +202,18 @@ fn axis_angle(r: &nalgebra::Matrix3<f64>) -> (nalgebra::Vector3<f64>, f64) {
     (axis, angle.to_degrees())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::axis_angle;
-    use nalgebra::{Matrix3, Unit, Vector3};
-
-    /// Planted axes and angles, 180° and near it included, are recovered from their matrices.
-    #[test]
-    fn axis_angle_recovers_planted_rotations_up_to_180_degrees() {
-        for (axis, deg) in [
-            (Vector3::new(0.7057, 0.0, 0.7085), 180.0f64),
-            (Vector3::new(-0.3822, -0.879, 0.285), 179.9999),
-            (Vector3::new(1.0, 2.0, 3.0), 90.0),
-            (Vector3::new(0.0, 0.0, 1.0), 1e-6),
-            (Vector3::new(-1.0, 0.5, 0.2), 150.0),
-        ] {
-            let n = Unit::new_normalize(axis);
-            let r: Matrix3<f64> = platform_model::rodrigues(&n, deg.to_radians());
-            let (a, d) = axis_angle(&r);
-            assert!((d - deg).abs() < 1e-6, "{deg}: {d}");
-            // at 180° the axis is determined up to sign
-            let err = if deg == 180.0 {
-                (a - n.into_inner()).norm().min((a + n.into_inner()).norm())
-            } else {
-                (a - n.into_inner()).norm()
-            };
-            assert!(err < 1e-6, "{deg}°: axis {a:?} vs {n:?}");
-        }
+/// Exit 1 (after the list is printed) when no assembly mode is real: the lengths are those of no
+/// pose of this robot.
+fn no_real_mode(all: &forward_kinematics::Assembly) -> Result<(), CliError> {
+    if all.real().next().is_some() {
+        return Ok(());
     }
+    Err(CliError::NoSolution {
+        reason: format!(
+            "no real assembly mode for these lengths ({} complex ones, listed above)",
+            all.solutions.len()
+        ),
+    })
 }
 
 /// Runs `fk`.
@@ -354,16 +338,32 @@ pub fn run(args: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
     no_real_mode(&all)
 }
 
-/// Exit 1 (after the list is printed) when no assembly mode is real: the lengths are those of no
-/// pose of this robot.
-fn no_real_mode(all: &forward_kinematics::Assembly) -> Result<(), CliError> {
-    if all.real().next().is_some() {
-        return Ok(());
+#[cfg(test)]
+mod tests {
+    use super::axis_angle;
+    use nalgebra::{Matrix3, Unit, Vector3};
+
+    /// Planted axes and angles, 180° and near it included, are recovered from their matrices.
+    #[test]
+    fn axis_angle_recovers_planted_rotations_up_to_180_degrees() {
+        for (axis, deg) in [
+            (Vector3::new(0.7057, 0.0, 0.7085), 180.0f64),
+            (Vector3::new(-0.3822, -0.879, 0.285), 179.9999),
+            (Vector3::new(1.0, 2.0, 3.0), 90.0),
+            (Vector3::new(0.0, 0.0, 1.0), 1e-6),
+            (Vector3::new(-1.0, 0.5, 0.2), 150.0),
+        ] {
+            let n = Unit::new_normalize(axis);
+            let r: Matrix3<f64> = platform_model::rodrigues(&n, deg.to_radians());
+            let (a, d) = axis_angle(&r);
+            assert!((d - deg).abs() < 1e-6, "{deg}: {d}");
+            // at 180° the axis is determined up to sign
+            let err = if deg == 180.0 {
+                (a - n.into_inner()).norm().min((a + n.into_inner()).norm())
+            } else {
+                (a - n.into_inner()).norm()
+            };
+            assert!(err < 1e-6, "{deg}°: axis {a:?} vs {n:?}");
+        }
     }
-    Err(CliError::NoSolution {
-        reason: format!(
-            "no real assembly mode for these lengths ({} complex ones, listed above)",
-            all.solutions.len()
-        ),
-    })
 }
