@@ -207,6 +207,16 @@ pub enum ModelError {
         /// Path of the key of the same name that was found.
         found: String,
     },
+    /// The file is of another kind than expected (a measurement file given as a robot, ...).
+    #[error("this is not a {expected} file: it looks like a {found} file ({why})")]
+    WrongKind {
+        /// The kind of file expected (`robot`, `measurement`, `protocol`).
+        expected: &'static str,
+        /// The kind it looks like.
+        found: &'static str,
+        /// The keys that tell.
+        why: &'static str,
+    },
     /// Unknown built-in robot name.
     #[error("unknown built-in robot `{name}` (known: {known})")]
     UnknownBuiltin {

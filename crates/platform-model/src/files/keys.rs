@@ -49,6 +49,42 @@ pub(crate) fn misplaced(e: ModelError, text: &str) -> ModelError {
     }
 }
 
+/// What a failed parse of `text` as an `expected` file turns into: [`ModelError::WrongKind`] when
+/// the file is plainly of another kind (its top-level keys tell), else [`misplaced`]'s answer.
+pub(crate) fn diagnose_failure(e: ModelError, text: &str, expected: &'static str) -> ModelError {
+    if let Ok(table) = text.parse::<toml::Table>() {
+        let pairs = table.get("pair").and_then(|p| p.as_array());
+        let pair_has = |k: &str| {
+            pairs.is_some_and(|ps| {
+                ps.iter()
+                    .any(|p| p.as_table().is_some_and(|t| t.contains_key(k)))
+            })
+        };
+        let found = if table.contains_key("base") && table.contains_key("platform") {
+            Some(("robot", "it has `base` and `platform`"))
+        } else if pair_has("poses") {
+            Some(("measurement", "its `[[pair]]` blocks have `poses`"))
+        } else if pair_has("angles") || pair_has("lengths") {
+            Some((
+                "protocol",
+                "its `[[pair]]` blocks have `angles` or `lengths` and no `poses`",
+            ))
+        } else {
+            None
+        };
+        if let Some((found, why)) = found
+            && found != expected
+        {
+            return ModelError::WrongKind {
+                expected,
+                found,
+                why,
+            };
+        }
+    }
+    misplaced(e, text)
+}
+
 /// The path of the first key called `name` below `table` whose path is not `except`.
 fn find_key(table: &toml::Table, prefix: &str, name: &str, except: &str) -> Option<String> {
     for (k, v) in table {

@@ -9,7 +9,7 @@ use crate::error::{KeyProblem, ModelError};
 use crate::leg::Leg;
 use crate::pair::ClampedPair;
 
-use super::keys::{Keys, misplaced, unknown_keys};
+use super::keys::{Keys, diagnose_failure, unknown_keys};
 use super::values::{
     Check, check_units, driven_leg, first_repeat, fmt_list, invalid, length, pair_blocks, reading,
     six_values, syntax, write_comments,
@@ -124,10 +124,10 @@ pub fn parse_measurements(
     text: &str,
     opts: &ParseOptions,
 ) -> Result<Parsed<Measurements>, ModelError> {
-    parse_measurements_unchecked(text, opts).map_err(|e| misplaced(e, text))
+    parse_measurements_unchecked(text, opts).map_err(|e| diagnose_failure(e, text, "measurement"))
 }
 
-/// [`parse_measurements`] without the search for a misplaced key.
+/// [`parse_measurements`] without the diagnosis of a failure (a file of another kind, a misplaced key).
 fn parse_measurements_unchecked(
     text: &str,
     opts: &ParseOptions,

@@ -8,7 +8,7 @@ use crate::error::{KeyProblem, ModelError};
 use crate::leg::Leg;
 use crate::pair::ClampedPair;
 
-use super::keys::{Keys, misplaced, unknown_keys};
+use super::keys::{Keys, diagnose_failure, unknown_keys};
 use super::values::{
     MAX_LENGTH_MM, check_units, degrees_for, driven_leg, first_repeat, fmt_list, invalid, length,
     pair_blocks, syntax, too_large, write_comments,
@@ -449,10 +449,10 @@ fn parse_motion(key: &str, pair: ClampedPair, rp: &RawProtocolPair) -> Result<Mo
 /// assert_eq!(typo.warnings[0].to_string(), "unknown key `nosie` ignored (known: units, noise, seed, record, pair)");
 /// ```
 pub fn parse_protocol(text: &str, opts: &ParseOptions) -> Result<Parsed<Protocol>, ModelError> {
-    parse_protocol_unchecked(text, opts).map_err(|e| misplaced(e, text))
+    parse_protocol_unchecked(text, opts).map_err(|e| diagnose_failure(e, text, "protocol"))
 }
 
-/// [`parse_protocol`] without the search for a misplaced key.
+/// [`parse_protocol`] without the diagnosis of a failure (a file of another kind, a misplaced key).
 fn parse_protocol_unchecked(
     text: &str,
     _opts: &ParseOptions,

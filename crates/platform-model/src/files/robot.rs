@@ -9,7 +9,7 @@ use crate::error::{KeyProblem, ModelError};
 use crate::geometry::Geometry;
 use crate::rotation::Pose;
 
-use super::keys::{Keys, misplaced, unknown_keys};
+use super::keys::{Keys, diagnose_failure, unknown_keys};
 use super::values::{
     check_count, check_units, fmt_list, fmt_point, fmt_points, invalid, point, six_points, syntax,
     toml_string, write_comments,
@@ -76,10 +76,10 @@ struct RawRobot {
 /// assert_eq!(err.key(), Some("home.position"));
 /// ```
 pub fn parse_robot(text: &str, opts: &ParseOptions) -> Result<Parsed<Geometry>, ModelError> {
-    parse_robot_unchecked(text, opts).map_err(|e| misplaced(e, text))
+    parse_robot_unchecked(text, opts).map_err(|e| diagnose_failure(e, text, "robot"))
 }
 
-/// [`parse_robot`] without the search for a misplaced key.
+/// [`parse_robot`] without the diagnosis of a failure (a file of another kind, a misplaced key).
 fn parse_robot_unchecked(text: &str, _opts: &ParseOptions) -> Result<Parsed<Geometry>, ModelError> {
     let raw: RawRobot = toml::from_str(text).map_err(|e| syntax(e, text))?;
     let warnings = unknown_keys(text, ROBOT_KEYS)?;
