@@ -557,8 +557,7 @@ fn fit(
     let refusal = usability::verdict(
         &candidates[0],
         candidates[0].rms_distance_to_nominal,
-        &best_cov,
-        &model,
+        predicted,
         sigma,
         &diagnosis,
         opts,

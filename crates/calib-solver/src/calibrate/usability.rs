@@ -61,15 +61,13 @@ pub(super) fn predicted_error(cov: &Covariance, model: &LengthModel, sigma: f64)
 /// What the best fit says about the data, in order of precedence: a residual the data cannot
 /// come from; with σ given, a residual that contradicts σ (χ²); readings that disagree with the
 /// others (the outlier test) unless they were rejected; a fit that does not determine the robot
-/// usefully (its predicted RMS error of the base or of the platform points, [`predicted_error`], above
-/// [`CalibrationOptions::max_std_mm`]); a fit implausibly far from the nominal. `None` if the
-/// calibration can be used.
+/// usefully (`predicted`, its [`predicted_error`], above [`CalibrationOptions::max_std_mm`]); a fit
+/// implausibly far from the nominal. `None` if the calibration can be used.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn verdict(
     best: &Candidate,
     best_rms_distance: f64,
-    cov: &Covariance,
-    model: &LengthModel,
+    predicted: f64,
     sigma: f64,
     diagnosis: &Diagnosis,
     opts: &CalibrationOptions,
@@ -112,7 +110,6 @@ pub(super) fn verdict(
             alpha: diagnosis.outlier_test.false_alarm_rate,
         });
     }
-    let predicted = predicted_error(cov, model, sigma);
     if predicted.is_nan() || predicted > opts.max_std_mm {
         return Some(SolveError::Unusable {
             predicted,
