@@ -56,20 +56,28 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     .map_err(CliError::Stdout)
 }
 
+/// [`simulate`], its errors blamed on the file that can fix them: the robot (`robot_name`) for
+/// what only a robot can cause (readings of a robot without offsets), the protocol
+/// (`protocol_name`) for the rest (its noise, its poses, its keys).
+pub fn simulate_blaming(
+    robot: &platform_model::Geometry,
+    robot_name: &str,
+    protocol: &platform_model::Protocol,
+    protocol_name: &str,
+) -> Result<platform_model::Simulation, CliError> {
+    simulate(robot, protocol).map_err(|e| match e {
+        platform_model::ModelError::NoOffsets { .. } => CliError::input(robot_name, e),
+        _ => CliError::input(protocol_name, e),
+    })
+}
+
 /// The text of the measurement file that `config` produces, checked to be a valid measurement
 /// file (a protocol with a zero angle or a repeated pose would not give one), and its content.
 pub fn measurement_file(config: &Config) -> Result<(String, Measurements), CliError> {
     let robot = config.robot.load()?;
     let protocol = input::load_protocol(&config.protocol)?;
     let protocol_path = config.protocol.display().to_string();
-    // the robot is to blame for what only a robot can cause (readings of a robot without
-    // offsets); the protocol for the rest (its noise, its poses, its keys)
-    let sim = simulate(&robot, &protocol).map_err(|e| match e {
-        platform_model::ModelError::NoOffsets { .. } => {
-            CliError::input(config.robot.to_string(), e)
-        }
-        _ => CliError::input(&protocol_path, e),
-    })?;
+    let sim = simulate_blaming(&robot, &config.robot.to_string(), &protocol, &protocol_path)?;
     let header = header(config, robot.name(), protocol.noise, protocol.seed, &sim);
     let lines: Vec<&str> = header.iter().map(String::as_str).collect();
     let text = write_measurements(&sim.measurements, &lines);

@@ -14,7 +14,7 @@ use std::time::Instant;
 use calib_solver::montecarlo::{TrialOutcome, cramer_rao, trial};
 use calib_solver::{CalibrationOptions, calibrate_unchecked};
 use indicatif::{ProgressBar, ProgressStyle};
-use platform_model::{Noise, Protocol, simulate};
+use platform_model::{Noise, Protocol};
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -189,12 +189,12 @@ pub fn compute(config: &Config) -> Result<Vec<Level>, CliError> {
     // record readings: the robot is to blame; the protocol for the rest), and the session it
     // gives must be one calibrate accepts (pair rules, a nominal with offsets for readings, ...):
     // what would fail every trial is invalid input, exit 2
-    let first = simulate(&truth, &base).map_err(|e| match e {
-        platform_model::ModelError::NoOffsets { .. } => {
-            CliError::input(config.truth.to_string(), e)
-        }
-        _ => CliError::input(&protocol_name, e),
-    })?;
+    let first = crate::commands::simulate::simulate_blaming(
+        &truth,
+        &config.truth.to_string(),
+        &base,
+        &protocol_name,
+    )?;
     if let Err(e) = calibrate_unchecked(
         &nominal,
         &first.measurements,
