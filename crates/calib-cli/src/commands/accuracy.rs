@@ -265,11 +265,19 @@ pub fn svg(report: &AccuracyReport, truth: &Geometry) -> Result<String, String> 
         let (top, bottom) = root.split_vertically(470);
         bottom
             .draw(&Text::new(
-                format!(
-                    "position error at home height and orientation (mm, log colour scale {:.0e}–{:.0e} shared by the panels)",
-                    10f64.powf(lo),
-                    10f64.powf(hi)
-                ),
+                if hi - lo < 0.01 {
+                    // every error the same (an exact model: all at the 1e-12 mm floor)
+                    format!(
+                        "position error at home height and orientation (mm: {:.0e} everywhere, one colour)",
+                        10f64.powf(lo)
+                    )
+                } else {
+                    format!(
+                        "position error at home height and orientation (mm, log colour scale {:.0e}–{:.0e} shared by the panels)",
+                        10f64.powf(lo),
+                        10f64.powf(hi)
+                    )
+                },
                 (10, 8),
                 ("sans-serif", 13),
             ))
