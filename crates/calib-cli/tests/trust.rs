@@ -88,6 +88,19 @@ fn plan_fails(extra: &[&str]) -> String {
     assert_fails(&gough_calib(&args), 2)
 }
 
+/// `calibrate` of `m` against the built-in nominal, with `extra` arguments.
+fn calibrate_builtin(m: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "calibrate",
+        "--nominal",
+        "builtin:nategh-agheli-2009",
+        "--measurements",
+        s(m),
+    ];
+    args.extend(extra);
+    gough_calib(&args)
+}
+
 fn json(o: &std::process::Output) -> Value {
     serde_json::from_str(&stdout(o)).expect("the JSON report parses")
 }
@@ -95,14 +108,7 @@ fn json(o: &std::process::Output) -> Value {
 #[test]
 fn the_planted_outlier_is_the_first_suspect_and_the_report_says_why_it_is_refused() {
     let m = mistakes().join("outlier-50um.toml");
-    let o = gough_calib(&[
-        "calibrate",
-        "--nominal",
-        "builtin:nategh-agheli-2009",
-        "--measurements",
-        s(&m),
-        "--json",
-    ]);
+    let o = calibrate_builtin(&m, &["--json"]);
     assert_fails(&o, 1);
     let j = json(&o);
     assert_eq!(j["accepted"], false);
@@ -129,13 +135,7 @@ fn the_planted_outlier_is_the_first_suspect_and_the_report_says_why_it_is_refuse
     assert_eq!(j["outlier_test"]["test"], "tau");
     assert!(j["rejected_readings"].as_array().unwrap().is_empty());
     // the text report names it too
-    let o = gough_calib(&[
-        "calibrate",
-        "--nominal",
-        "builtin:nategh-agheli-2009",
-        "--measurements",
-        s(&m),
-    ]);
+    let o = calibrate_builtin(&m, &[]);
     assert_fails(&o, 1);
     let text = stdout(&o);
     assert!(
@@ -150,17 +150,7 @@ fn rejecting_the_outlier_recovers_the_robot() {
     let dir = tempfile::tempdir().unwrap();
     let m = mistakes().join("outlier-50um.toml");
     let out = dir.path().join("robot.toml");
-    let o = gough_calib(&[
-        "calibrate",
-        "--nominal",
-        "builtin:nategh-agheli-2009",
-        "--measurements",
-        s(&m),
-        "--reject-outliers",
-        "--json",
-        "-o",
-        s(&out),
-    ]);
+    let o = calibrate_builtin(&m, &["--reject-outliers", "--json", "-o", s(&out)]);
     let j: Value = serde_json::from_str(&ok(&o)).unwrap();
     assert_eq!(j["accepted"], true);
     let rejected = j["rejected_readings"].as_array().unwrap();
@@ -200,16 +190,7 @@ fn rejecting_the_outlier_recovers_the_robot() {
 fn a_correct_sigma_passes_the_chi_square_test() {
     let m = mistakes().join("sigma-understated.toml");
     // the true σ of uniform noise of half-width 1 µm
-    let o = gough_calib(&[
-        "calibrate",
-        "--nominal",
-        "builtin:nategh-agheli-2009",
-        "--measurements",
-        s(&m),
-        "--noise-amplitude",
-        "0.001",
-        "--json",
-    ]);
+    let o = calibrate_builtin(&m, &["--noise-amplitude", "0.001", "--json"]);
     let j: Value = serde_json::from_str(&ok(&o)).unwrap();
     let chi = &j["chi_square"];
     assert_eq!(chi["contradicts"], false, "{chi}");
@@ -320,13 +301,7 @@ fn outputs_never_replace_devices_and_a_failed_report_writes_nothing() {
     let out = dir.path().join("robot.toml");
     let map = dir.path().join("map.svg");
     let good = mistakes().join("sigma-understated.toml");
-    ok(&gough_calib(&[
-        "calibrate",
-        "--nominal",
-        "builtin:nategh-agheli-2009",
-        "--measurements",
-        s(&good),
-    ]));
+    ok(&calibrate_builtin(&good, &[]));
     for (args, file) in [
         (
             // a session that calibrates (the file of good/ has too few poses to get that far)
