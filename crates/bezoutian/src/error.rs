@@ -117,4 +117,10 @@ pub enum BezoutianError {
         /// What is wrong.
         message: String,
     },
+    /// An elimination template is malformed, or does not reduce this instance.
+    #[error("elimination template: {reason}")]
+    Template {
+        /// What is wrong.
+        reason: String,
+    },
 }

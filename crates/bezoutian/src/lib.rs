@@ -88,6 +88,7 @@ mod pencil;
 mod resultant;
 mod roots;
 mod solve;
+mod template;
 mod uni;
 
 pub use coeff::{Coeff, rational_from_f64};
@@ -110,4 +111,5 @@ pub use roots::{
 pub use solve::{
     SolveOptions, SolveReport, SystemRoot, Termination, solve_system, solve_system_report,
 };
+pub use template::{EliminationTemplate, TemplateOptions, TemplateRoot, TemplateSolve};
 pub use uni::UniPoly;

@@ -153,6 +153,22 @@ fn workspace<T: faer::traits::ComplexField>(n: usize, unblocked: bool) -> (GevdP
     (p, MemBuffer::new(req))
 }
 
+/// Leaves the vector unit in a state where scalar SSE code runs at full speed again.
+///
+/// Measured on this project's machine (Xeon with AVX-512, faer 0.24.4): after faer's
+/// eigensolvers (`Mat::eigen`, QZ) return, ordinary scalar `f64` code of the same process —
+/// and of threads spawned after it — runs about 3.3× slower (the homotopy of
+/// `forward-kinematics`: 9.8 ms → 32.8 ms per solve) until some other faer kernel runs; a 4×4
+/// product restores full speed (`examples/elim_probe3.rs` of `forward-kinematics`, docs/bezoutian.md).
+/// The most likely cause is AVX-512 upper register state left dirty, which makes every later
+/// legacy-SSE instruction pay a merge penalty; safe Rust cannot issue `vzeroupper` directly
+/// (the workspace forbids `unsafe`), so a small faer product, whose kernel ends cleanly, does.
+pub(crate) fn settle_vector_unit() {
+    let a = Mat::<f64>::from_fn(4, 4, |i, j| (i + j) as f64);
+    let b = &a * &a;
+    std::hint::black_box(b[(0, 0)]);
+}
+
 fn linalg_error(what: &'static str, e: impl std::fmt::Debug) -> BezoutianError {
     BezoutianError::Linalg {
         what,
@@ -466,6 +482,16 @@ fn check(
 /// [`BezoutianError::PencilResidual`] when no route passes the residual check,
 /// [`BezoutianError::Linalg`] if faer fails to converge on every route.
 pub fn generalized_eigen_checked<T: PencilScalar>(
+    a: MatRef<'_, T>,
+    b: MatRef<'_, T>,
+    opts: &PencilOptions,
+) -> Result<PencilEigen, BezoutianError> {
+    let out = generalized_eigen_unsettled(a, b, opts);
+    settle_vector_unit();
+    out
+}
+
+fn generalized_eigen_unsettled<T: PencilScalar>(
     a: MatRef<'_, T>,
     b: MatRef<'_, T>,
     opts: &PencilOptions,

@@ -1,15 +1,15 @@
 //! Certification rate of `solve_all` on random platforms with a planted pose.
 //!
 //! ```text
-//! cargo run --release -p forward-kinematics --example stress -- [N] [SEED]
+//! cargo run --release -p forward-kinematics --example stress -- [N] [SEED] [auto|elimination|homotopy]
 //! ```
 //!
 //! Random 6-6 platforms (base joints on a 300 mm circle, platform joints on a 150 mm circle,
 //! angles, radii and heights jittered), a random pose near 500 mm height tilted up to 25°.
-//! Prints how many solves were certified complete, how many found the planted pose, the worst
-//! relative residual and the mean time per solve.
+//! Prints how many solves were certified complete, by which route, how many found the planted
+//! pose, the worst relative residual and the mean time per solve.
 
-use forward_kinematics::{SolveOptions, SolveTermination, pose_distance, solve_all};
+use forward_kinematics::{Method, Route, SolveOptions, SolveTermination, pose_distance, solve_all};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -23,7 +23,19 @@ fn main() {
     let seed: u64 = std::env::args()
         .nth(2)
         .map_or(1, |s| s.parse().expect("SEED"));
+    let method = match std::env::args().nth(3).as_deref() {
+        None | Some("auto") => Method::Auto,
+        Some("elimination") => Method::Elimination,
+        Some("homotopy") => Method::Homotopy,
+        Some(m) => panic!("method {m}: auto, elimination or homotopy"),
+    };
+    let opts = SolveOptions {
+        method,
+        ..SolveOptions::default()
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut by_elimination, mut notes) = (0, Vec::new());
+    let mut loose = Vec::new();
     let (mut complete, mut planted, mut other) = (0, 0, Vec::new());
     let mut worst = 0.0f64;
     let mut rounds = 0;
@@ -34,8 +46,20 @@ fn main() {
             continue;
         };
         let l = g.leg_lengths(&pose);
-        let all = solve_all(&g, &l, &SolveOptions::default()).expect("valid input");
+        let all = match solve_all(&g, &l, &opts) {
+            Ok(a) => a,
+            Err(e) => {
+                notes.push((k, e.to_string()));
+                continue;
+            }
+        };
         rounds += all.rounds;
+        if all.route == Route::Elimination {
+            by_elimination += 1;
+        }
+        if let Some(n) = &all.elimination_note {
+            notes.push((k, n.clone()));
+        }
         if all.termination == SolveTermination::Complete && all.count_with_multiplicity() == 40 {
             complete += 1;
         } else {
@@ -47,19 +71,32 @@ fn main() {
         {
             planted += 1;
         }
-        worst = all
+        let this = all
             .solutions
             .iter()
             .map(|s| s.relative_residual)
-            .fold(worst, f64::max);
+            .fold(0.0, f64::max);
+        if this > 1e-13 {
+            loose.push((k, this));
+        }
+        worst = worst.max(this);
     }
     let dt = t0.elapsed().as_secs_f64() / n as f64;
     println!(
         "{n} random platforms (seed {seed}): {complete} certified complete (40 distinct roots), \
          planted pose found {planted} times, worst relative residual {worst:.1e}, \
-         re-tracking rounds {rounds}, {:.1} ms per solve",
+         re-tracking rounds {rounds}, {:.2} ms per solve; {by_elimination} by elimination",
         dt * 1e3
     );
+    if !loose.is_empty() {
+        println!("relative residual above 1e-13 (platform index, residual): {loose:?}");
+    }
+    for (k, n) in notes.iter().take(10) {
+        println!("platform {k}: {n}");
+    }
+    if notes.len() > 10 {
+        println!("... {} platforms with a note", notes.len());
+    }
     if !other.is_empty() {
         println!("not complete (platform index, termination): {other:?}");
     }

@@ -56,6 +56,14 @@ pub enum FkError {
         /// The limit set in the options.
         limit: f64,
     },
+    /// [`crate::Method::Elimination`] was asked for and the elimination template did not certify
+    /// 40 distinct simple roots (a special platform, lengths at a singularity, modes at
+    /// infinity; [`crate::Method::Auto`] then runs the homotopy).
+    #[error("the elimination did not certify every assembly mode: {reason}")]
+    EliminationUncertified {
+        /// What the template gave.
+        reason: String,
+    },
     /// The start system data is inconsistent (should never happen: it is checked by the tests).
     #[error("start system: {0}")]
     StartSystem(String),

@@ -103,6 +103,7 @@
 //! stack arrays (no allocation in the inner loop); `bezoutian` is not used (see above).
 #![deny(missing_docs)]
 
+mod elimination;
 mod error;
 mod newton;
 mod quat;
@@ -111,12 +112,15 @@ mod solve;
 mod start;
 mod start_data;
 mod system;
+#[rustfmt::skip]
+mod template_data;
 mod track;
 
 pub use error::FkError;
 pub use newton::{TrackOptions, TrackTermination, Tracked, platform_radius, track};
 pub use reference::dietmaier_1998;
 pub use solve::{
-    Assembly, Solution, SolveOptions, SolveTermination, pose_distance, rotation_angle, solve_all,
+    Assembly, Method, Route, Solution, SolveOptions, SolveTermination, pose_distance,
+    rotation_angle, solve_all,
 };
 pub use start::{ASSEMBLY_MODES, MonodromyReport, StartSystem, generate_start_system};

@@ -1,10 +1,12 @@
-//! Every assembly mode: parameter homotopy from the stored start system, certification, Newton
-//! polishing of the real modes.
+//! Every assembly mode: the elimination template first, the parameter homotopy from the stored
+//! start system when the template cannot certify its result, then Newton polishing of the real
+//! modes.
 
 use nalgebra::{Matrix3, Vector3};
 use num_complex::Complex64 as C;
 use platform_model::{Geometry, Pose};
 
+use crate::elimination;
 use crate::error::FkError;
 use crate::newton::{self, TrackOptions};
 use crate::start::{self, ASSEMBLY_MODES, Rng, StartSystem};
@@ -29,6 +31,8 @@ pub struct SolveOptions {
     /// rounding from genuinely complex modes (whose imaginary parts are O(1) except near a
     /// real/complex transition, where the mode is nearly double and reported as such).
     pub real_tolerance: f64,
+    /// Which method: elimination with the homotopy as fall-back (the default), or one of them.
+    pub method: Method,
 }
 
 impl Default for SolveOptions {
@@ -37,8 +41,34 @@ impl Default for SolveOptions {
             attempts: 3,
             seed: 1,
             real_tolerance: 1e-8,
+            method: Method::Auto,
         }
     }
+}
+
+/// How [`solve_all`] finds the modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Method {
+    /// The elimination template; when it does not certify 40 distinct simple roots (a special
+    /// platform, lengths at a singularity, modes at infinity), the homotopy.
+    #[default]
+    Auto,
+    /// The elimination template only: [`FkError::EliminationUncertified`] when it does not
+    /// certify 40 distinct simple roots.
+    Elimination,
+    /// The certified parameter homotopy only.
+    Homotopy,
+}
+
+/// Which method produced an [`Assembly`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Route {
+    /// The elimination template (its action matrix's eigenpairs, refined by Newton).
+    Elimination,
+    /// The parameter homotopy (40 paths, re-tracked where needed).
+    Homotopy,
 }
 
 /// One assembly mode.
@@ -120,6 +150,10 @@ pub struct Assembly {
     pub paths: usize,
     /// Rounds of re-tracking used.
     pub rounds: usize,
+    /// Which method produced the modes.
+    pub route: Route,
+    /// Why the elimination was not used, when the homotopy ran under [`Method::Auto`].
+    pub elimination_note: Option<String>,
 }
 
 impl Assembly {
@@ -328,6 +362,30 @@ pub fn solve_all(
             start.roots.len()
         )));
     }
+    let mut elimination_note = None;
+    if opts.method != Method::Homotopy {
+        match by_elimination(&target, &start.patch) {
+            Ok(ends) => {
+                let mut a = certify(
+                    &ends,
+                    &target,
+                    &start.patch,
+                    &norm,
+                    geometry,
+                    lengths,
+                    opts,
+                    0,
+                    0,
+                );
+                a.route = Route::Elimination;
+                return Ok(a);
+            }
+            Err(reason) if opts.method == Method::Elimination => {
+                return Err(FkError::EliminationUncertified { reason });
+            }
+            Err(reason) => elimination_note = Some(reason),
+        }
+    }
     let mut ends: Vec<End> = parallel_map(&start.roots, |w| {
         run_path(
             &[(&start.params, &target)],
@@ -396,7 +454,88 @@ pub fn solve_all(
     if lone_singular > 0 {
         return Err(FkError::NotIsolated { lone_singular });
     }
-    Ok(assembly)
+    Ok(Assembly {
+        elimination_note,
+        ..assembly
+    })
+}
+
+/// Newton steps from an eigenpair of the template. Most candidates are accurate to ~1e-8 and
+/// are at rounding level after two or three steps; a few start far off (a root with large
+/// coordinates, read from an ill-conditioned eigenvector) and wander before converging
+/// quadratically: with 12 steps, 2 of 150 random platforms kept a root at 1e-12 relative
+/// residual instead of 1e-14 (`examples/stress.rs`); with 30, none. Spurious candidates stop
+/// early (a singular Jacobian) or end unconverged and are dropped.
+const ELIMINATION_NEWTON: usize = 30;
+
+/// Plain Newton on the Study system from a template candidate (no contraction test: a
+/// candidate that converges to a root found already is a duplicate, removed by the caller, and
+/// the count then falls short of 40 — never a false certificate). Accepted when the end point is
+/// finite, nonsingular and at the equations' rounding floor.
+fn refine(target: &Params, patch: &[C; N], mut w: [C; N]) -> Option<[C; N]> {
+    // the iterate with the smallest residual: at the rounding floor Newton's last steps jitter
+    let mut best: Option<(f64, [C; N])> = None;
+    let mut converged = false;
+    for _ in 0..=ELIMINATION_NEWTON {
+        let e = system::eval(target, patch, &w, None);
+        let r = system::norm_inf(&e.f);
+        if !r.is_finite() {
+            break;
+        }
+        if best.is_none_or(|(b, _)| r < b) {
+            best = Some((r, w));
+        }
+        if converged {
+            break;
+        }
+        let dx = system::solve(e.jac, e.f.map(|x| -x))?;
+        for (wi, d) in w.iter_mut().zip(&dx) {
+            *wi += d;
+        }
+        let size = system::norm_inf(&dx) / (1.0 + system::norm_inf(&w));
+        converged = size <= track::END_TOLERANCE;
+    }
+    let (r, w) = best?;
+    let floor = track::RESIDUAL_FLOOR * system::norm_inf(&w).powi(2).max(1.0);
+    (is_finite_pose(&w)
+        && r <= floor
+        && system::pivot_ratio(system::eval(target, patch, &w, None).jac) >= SINGULAR_PIVOT)
+        .then_some(w)
+}
+
+/// The 40 roots by the elimination template, as certified simple endpoints; `Err` says why not
+/// (then the homotopy runs). Tries the pre-rotations of [`elimination::ATTEMPTS`] in turn.
+fn by_elimination(target: &Params, patch: &[C; N]) -> Result<Vec<End>, String> {
+    let mut why = String::new();
+    for attempt in 0..elimination::ATTEMPTS {
+        let candidates = match elimination::candidates(target, attempt) {
+            Ok(c) => c,
+            Err(e) => {
+                why = e;
+                continue;
+            }
+        };
+        let mut roots: Vec<[C; N]> = Vec::with_capacity(ASSEMBLY_MODES);
+        let refined = candidates
+            .iter()
+            .filter_map(|w| elimination::on_patch(w, patch).and_then(|w| refine(target, patch, w)));
+        for w in refined {
+            if roots
+                .iter()
+                .all(|r| start::root_distance(r, &w) >= SIMPLE_GROUP)
+            {
+                roots.push(w);
+            }
+        }
+        if roots.len() == ASSEMBLY_MODES {
+            return Ok(roots.into_iter().map(End::Simple).collect());
+        }
+        why = format!(
+            "the elimination template gave {} distinct simple roots instead of {ASSEMBLY_MODES}",
+            roots.len()
+        );
+    }
+    Err(why)
 }
 
 /// Paths to re-track: failed ones, every member of a group of simple endpoints that coincide
@@ -553,6 +692,8 @@ fn certify(
         termination,
         paths,
         rounds,
+        route: Route::Homotopy,
+        elimination_note: None,
     }
 }
 

@@ -249,7 +249,9 @@ pub(crate) fn pivot_ratio(mut a: [[C; N]; N]) -> f64 {
 
 /// `max |xᵢ|`.
 pub(crate) fn norm_inf(x: &[C; N]) -> f64 {
-    x.iter().fold(0.0, |m, v| m.max(v.norm()))
+    // max |xᵢ| as √(max |xᵢ|²): one square root instead of eight `hypot` calls (the roots'
+    // coordinates are far from overflowing a square)
+    x.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr())).sqrt()
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use forward_kinematics::{
-    Assembly, FkError, SolveOptions, SolveTermination, TrackOptions, solve_all, track,
+    Assembly, FkError, Route, SolveOptions, SolveTermination, TrackOptions, solve_all, track,
 };
 use num_complex::Complex64;
 use platform_model::{Geometry, Pose};
@@ -152,7 +152,15 @@ pub fn solutions_json(all: &Assembly) -> Value {
             }
         })
         .collect();
-    json!({ "solutions": list })
+    json!({ "solutions": list, "method": method_name(all.route) })
+}
+
+/// How `solve_all` found the modes, as formats.md names it.
+fn method_name(route: Route) -> &'static str {
+    match route {
+        Route::Elimination => "elimination",
+        _ => "homotopy",
+    }
 }
 
 fn pose_json(pose: &Pose, residual: f64) -> Value {
@@ -289,8 +297,9 @@ pub fn run(args: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
             all.solutions.len() - real.len(),
             match all.termination {
                 SolveTermination::Complete => format!(
-                    "all {} certified (40 distinct roots, each checked by its residual)",
-                    all.count_with_multiplicity()
+                    "all {} certified (40 distinct roots, each checked by its residual), by {}",
+                    all.count_with_multiplicity(),
+                    method_name(all.route)
                 ),
                 SolveTermination::AtInfinity {
                     finite,

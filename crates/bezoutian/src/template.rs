@@ -1,0 +1,1095 @@
+//! Elimination templates: all roots of a square system from one sparse linear elimination and
+//! one small eigenproblem (the *action-matrix* method).
+//!
+//! ## The maths
+//!
+//! Let `f₁..f_s` be polynomials in `x₁..x_n` with finitely many common roots. A template is a
+//! list of products `m·f_i` (monomial times equation) written as the rows of a matrix `M` whose
+//! columns are monomials, split in three groups: `M = [M_E | M_R | M_B]`. `B` is a set of
+//! monomials (the *basis*, containing `1` and every `x_j`), `R = x_k·B \ B` the monomials that
+//! multiplication by the *action variable* `x_k` takes out of `B`, and `E` everything else.
+//! Every row vanishes at every root `p`, so with the monomial vectors `e(p), r(p), b(p)`:
+//!
+//! ```text
+//! M_E e(p) + M_R r(p) + M_B b(p) = 0.
+//! ```
+//!
+//! If `[M_E | M_R]` has full column rank (the template *reduces* `R`), then
+//! `r(p) = −T b(p)` with `T` the `R` rows of `[M_E | M_R]⁺ M_B`, and the `|B|×|B|` *action
+//! matrix* `A` — row `β` is the unit vector of `x_k β` when `x_k β ∈ B`, or row `x_k β` of `−T`
+//! when `x_k β ∈ R` — satisfies
+//!
+//! ```text
+//! A b(p) = x_k(p) b(p)
+//! ```
+//!
+//! for **every** root `p`, whatever else the template contains: each row of `A` is a
+//! combination of the equations, which vanish at `p`. So the roots are among the eigenpairs of
+//! `A`, and a root's coordinates are the ratios `b_{x_j} / b_1` of its eigenvector. When `|B|`
+//! exceeds the number of roots, the extra eigenpairs are *spurious*: they satisfy no equation,
+//! and the caller removes them by substituting (`TemplateRoot::residual`). Nothing here
+//! depends on how the template was found; the crate's tests plant roots in random systems and
+//! recover them, and `forward-kinematics` ships a template for the Gough–Stewart platform
+//! (found offline by elimination over a prime field, see its `research/template.py`).
+//!
+//! ## Numerics
+//!
+//! The rows are normalised to unit 2-norm; `[M_E | M_R]` is factored by partial-pivoting LU
+//! when it is square, by Householder QR when it has more rows (least squares on a consistent
+//! system: exact at the roots). The pivot ratio `min |u_ii| / max |u_ii|` is reported as a
+//! conditioning figure. Each eigenpair of `A` is checked by its backward error
+//! `‖A v − λ v‖ / (‖A‖_F ‖v‖)`; when faer's eigensolver misses [`TemplateOptions::residual_tol`]
+//! the checked QZ of [`crate::generalized_eigen_checked`] on `(A, I)` is used instead.
+
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+use faer::Mat;
+use std::sync::Mutex;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::solvers::{Solve, SolveLstsq};
+use faer::sparse::linalg::lu::{NumericLu, SymbolicLu, factorize_symbolic_lu};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Par};
+use num_complex::Complex64;
+
+use crate::error::BezoutianError;
+use crate::pencil::{PencilOptions, generalized_eigen_checked};
+
+/// Tolerances of [`EliminationTemplate::solve`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct TemplateOptions {
+    /// Every eigenpair of the action matrix must have backward error
+    /// `‖A v − λ v‖ / (‖A‖_F ‖v‖) <= residual_tol`. Default `1e-9`, as
+    /// [`PencilOptions::residual_tol`]: backward-stable eigensolvers give `O(n ε)`.
+    pub residual_tol: f64,
+    /// The elimination is refused when its probe error (see [`TemplateSolve::elimination_error`])
+    /// exceeds this. Default `1e-3`: the candidates then keep at most three digits, too few for
+    /// Newton to be sure of converging to the root they stand for (a non-generic instance for
+    /// which the template does not reduce `R`, e.g. a coefficient that vanishes).
+    pub max_elimination_error: f64,
+    /// Eigenvalues closer than `cluster_tol · max(1, |λ|)` form a cluster: their eigenvectors
+    /// are only determined to about (template error) / (gap), and can each be a mixture of the
+    /// cluster's roots. Such vectors are recomputed inside the cluster's invariant subspace with
+    /// a second variable `x_j`: the combinations `V α` whose entries satisfy
+    /// `b_{x_j β} = μ b_β` (for every basis pair `β, x_j β`) in the least-squares sense — a
+    /// `k × k` eigenproblem `(V_βᴴ V_{x_j β}) α = μ (V_βᴴ V_β) α`. Default `1e-3`: with template
+    /// errors near 1e-7, a gap below it leaves fewer than four digits in a vector.
+    pub cluster_tol: f64,
+}
+
+impl Default for TemplateOptions {
+    fn default() -> Self {
+        TemplateOptions {
+            residual_tol: 1e-9,
+            max_elimination_error: 1e-3,
+            cluster_tol: 1e-3,
+        }
+    }
+}
+
+/// A template: which products `m·f_i` to stack, and the basis of the action matrix.
+///
+/// Built once from the monomial supports of the equations; [`EliminationTemplate::solve`]
+/// then takes the coefficients of one instance.
+#[derive(Clone, Debug)]
+pub struct EliminationTemplate {
+    nvars: usize,
+    action: usize,
+    supports: Vec<Vec<Vec<u32>>>,
+    /// Per row: its equation and, per term of that equation, the column.
+    rows: Vec<(usize, Vec<usize>)>,
+    n_elim: usize,
+    n_red: usize,
+    /// The eliminated monomials, by column.
+    elim: Vec<Vec<u32>>,
+    basis: Vec<Vec<u32>>,
+    /// Per basis monomial `β`: `Ok(j)` when `x_k β` is basis monomial `j`, `Err(r)` when it
+    /// is reducible monomial `r`.
+    image: Vec<Result<usize, usize>>,
+    one: usize,
+    coords: Vec<usize>,
+    /// Per variable `j`: the basis pairs `(β, x_j β)`.
+    shifts: Vec<Vec<(usize, usize)>>,
+    sparse: std::sync::Arc<OnceLock<Result<SparseElim, String>>>,
+}
+
+/// One eigenpair of the action matrix read as a point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TemplateRoot {
+    /// `x_j = b_{x_j} / b_1`, j = 1..n.
+    pub point: Vec<Complex64>,
+    /// The eigenvalue (the value of the action variable; equals `point[action]` at a root).
+    pub eigenvalue: Complex64,
+    /// Backward error of the eigenpair.
+    pub eigen_residual: f64,
+}
+
+/// The eigenpairs of one solve, and how well conditioned its elimination was.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TemplateSolve {
+    /// One candidate per eigenpair; the roots of the system are among them.
+    pub candidates: Vec<TemplateRoot>,
+    /// Relative error `‖z − x‖ / ‖x‖` of the elimination on a probe: `z` solves
+    /// `[M_E | M_R] z = [M_E | M_R] x` for a fixed pseudo-random `x`. About `κ ε`, with `κ` the
+    /// condition number of `[M_E | M_R]`: how many digits the candidates lost.
+    pub elimination_error: f64,
+    /// Whether faer's eigensolver failed its check and the QZ fall-back was used.
+    pub used_qz: bool,
+    /// Eigenvectors recomputed because their eigenvalue had a near twin (see
+    /// [`TemplateOptions::cluster_tol`]).
+    pub resolved: usize,
+}
+
+fn template_error(reason: String) -> BezoutianError {
+    BezoutianError::Template { reason }
+}
+
+fn times_var(m: &[u32], k: usize) -> Vec<u32> {
+    let mut e = m.to_vec();
+    e[k] += 1;
+    e
+}
+
+impl EliminationTemplate {
+    /// A template on `nvars` variables: `supports[i]` lists the monomials (exponent vectors) of
+    /// equation `i`, `rows` the products `(i, m)` meaning `m·f_i`, `basis` the monomials `B`,
+    /// `action` the index `k` of the action variable.
+    ///
+    /// Refused when an index or exponent vector is malformed, when `B` lacks `1` or a variable,
+    /// or when a monomial of `R = x_k·B \ B` occurs in no row (it could not be reduced).
+    ///
+    /// ```
+    /// use bezoutian::EliminationTemplate;
+    /// // x² − 3x + 2 = 0 (one variable): rows f and x·f, basis {1, x}, action x
+    /// let t = EliminationTemplate::new(
+    ///     1,
+    ///     vec![vec![vec![2], vec![1], vec![0]]],
+    ///     vec![(0, vec![0])],
+    ///     vec![vec![0], vec![1]],
+    ///     0,
+    /// )?;
+    /// let s = t.solve(&[&[1.0, -3.0, 2.0]], &Default::default())?;
+    /// let mut x: Vec<f64> = s.candidates.iter().map(|c| c.point[0].re).collect();
+    /// x.sort_by(f64::total_cmp);
+    /// approx::assert_abs_diff_eq!(x[0], 1.0, epsilon = 1e-12);
+    /// approx::assert_abs_diff_eq!(x[1], 2.0, epsilon = 1e-12);
+    /// # Ok::<(), bezoutian::BezoutianError>(())
+    /// ```
+    pub fn new(
+        nvars: usize,
+        supports: Vec<Vec<Vec<u32>>>,
+        rows: Vec<(usize, Vec<u32>)>,
+        basis: Vec<Vec<u32>>,
+        action: usize,
+    ) -> Result<Self, BezoutianError> {
+        if action >= nvars {
+            return Err(BezoutianError::BadVariable {
+                index: action,
+                detail: "action variable out of range",
+            });
+        }
+        let bad_len = supports
+            .iter()
+            .flatten()
+            .chain(rows.iter().map(|(_, m)| m))
+            .chain(basis.iter())
+            .find(|m| m.len() != nvars);
+        if let Some(m) = bad_len {
+            return Err(BezoutianError::DimensionMismatch {
+                what: "template exponent vector",
+                expected: nvars,
+                found: m.len(),
+            });
+        }
+        if let Some((i, _)) = rows.iter().find(|(i, _)| *i >= supports.len()) {
+            return Err(template_error(format!(
+                "a row multiplies equation {i}, but there are {} equations",
+                supports.len()
+            )));
+        }
+        let mut basis_index = HashMap::new();
+        for (j, b) in basis.iter().enumerate() {
+            if basis_index.insert(b.clone(), j).is_some() {
+                return Err(template_error(format!(
+                    "basis monomial {b:?} is listed twice"
+                )));
+            }
+        }
+        let zero = vec![0u32; nvars];
+        let one = *basis_index
+            .get(&zero)
+            .ok_or_else(|| template_error("the basis lacks the monomial 1".into()))?;
+        let mut coords = Vec::with_capacity(nvars);
+        for j in 0..nvars {
+            let x = times_var(&zero, j);
+            coords.push(*basis_index.get(&x).ok_or_else(|| {
+                template_error(format!("the basis lacks the variable x{}", j + 1))
+            })?);
+        }
+        let shifts: Vec<Vec<(usize, usize)>> = (0..nvars)
+            .map(|j| {
+                basis
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(b, m)| basis_index.get(&times_var(m, j)).map(|&c| (b, c)))
+                    .collect()
+            })
+            .collect();
+        // R = x_k B \ B, in the order of B
+        let mut red_index: HashMap<Vec<u32>, usize> = HashMap::new();
+        let mut image = Vec::with_capacity(basis.len());
+        for b in &basis {
+            let xb = times_var(b, action);
+            match basis_index.get(&xb) {
+                Some(&j) => image.push(Ok(j)),
+                None => {
+                    let n = red_index.len();
+                    let r = *red_index.entry(xb).or_insert(n);
+                    image.push(Err(r));
+                }
+            }
+        }
+        // E: every other monomial of the rows, in order of first appearance
+        let mut elim_index: HashMap<Vec<u32>, usize> = HashMap::new();
+        let mut seen_red = vec![false; red_index.len()];
+        let mut raw_rows = Vec::with_capacity(rows.len());
+        for (i, m) in &rows {
+            let mut cols = Vec::with_capacity(supports[*i].len());
+            for e in &supports[*i] {
+                let mono: Vec<u32> = e.iter().zip(m).map(|(a, b)| a + b).collect();
+                let col = if let Some(&j) = basis_index.get(&mono) {
+                    Col::Basis(j)
+                } else if let Some(&r) = red_index.get(&mono) {
+                    seen_red[r] = true;
+                    Col::Red(r)
+                } else {
+                    let n = elim_index.len();
+                    Col::Elim(*elim_index.entry(mono).or_insert(n))
+                };
+                cols.push(col);
+            }
+            raw_rows.push((*i, cols));
+        }
+        if let Some(r) = seen_red.iter().position(|s| !s) {
+            let mono = red_index
+                .iter()
+                .find(|(_, v)| **v == r)
+                .map(|(k, _)| k.clone())
+                .unwrap_or_default();
+            return Err(template_error(format!(
+                "monomial {mono:?} = x{}·(basis) occurs in no row: the template cannot reduce it",
+                action + 1
+            )));
+        }
+        let (n_elim, n_red) = (elim_index.len(), red_index.len());
+        let mut elim = vec![Vec::new(); n_elim];
+        for (m, j) in elim_index {
+            elim[j] = m;
+        }
+        let rows = raw_rows
+            .into_iter()
+            .map(|(i, cols)| {
+                let cols = cols
+                    .into_iter()
+                    .map(|c| match c {
+                        Col::Elim(j) => j,
+                        Col::Red(r) => n_elim + r,
+                        Col::Basis(j) => n_elim + n_red + j,
+                    })
+                    .collect();
+                (i, cols)
+            })
+            .collect::<Vec<_>>();
+        Ok(EliminationTemplate {
+            nvars,
+            action,
+            supports,
+            rows,
+            n_elim,
+            n_red,
+            elim,
+            basis,
+            image,
+            one,
+            coords,
+            shifts,
+            sparse: Default::default(),
+        })
+    }
+
+    /// The same template with the columns of the eliminated monomials `redundant` dropped.
+    ///
+    /// Valid when, for the instances to be solved, each dropped column is a linear combination
+    /// of the kept eliminated columns (a generic property, checked once over a prime field by
+    /// whoever made the template): then `M_E e + M_R r + M_B b = 0` holds with the kept
+    /// columns and modified unknowns `e`, and `r` — all the action matrix needs — is unchanged.
+    /// Templates often have such columns; dropping them makes `[M_E | M_R]` square.
+    /// Refused when a monomial is not an eliminated one.
+    pub fn with_redundant(mut self, redundant: &[Vec<u32>]) -> Result<Self, BezoutianError> {
+        let index: HashMap<&Vec<u32>, usize> =
+            self.elim.iter().enumerate().map(|(j, m)| (m, j)).collect();
+        let mut drop = vec![false; self.n_elim];
+        for m in redundant {
+            match index.get(m) {
+                Some(&j) => drop[j] = true,
+                None => {
+                    return Err(template_error(format!(
+                        "redundant monomial {m:?} is not an eliminated monomial of the template"
+                    )));
+                }
+            }
+        }
+        // new column numbers: kept E columns in order, then R, then B
+        let mut map = Vec::with_capacity(self.n_elim);
+        let mut next = 0;
+        for d in &drop {
+            map.push((!d).then(|| {
+                next += 1;
+                next - 1
+            }));
+        }
+        let kept = next;
+        let shift = self.n_elim - kept;
+        for (_, cols) in &mut self.rows {
+            for c in cols.iter_mut() {
+                *c = if *c < self.n_elim {
+                    map[*c].unwrap_or(usize::MAX)
+                } else {
+                    *c - shift
+                };
+            }
+        }
+        self.elim = self
+            .elim
+            .into_iter()
+            .zip(&drop)
+            .filter(|(_, d)| !**d)
+            .map(|(m, _)| m)
+            .collect();
+        self.n_elim = kept;
+        self.sparse = Default::default();
+        if self.rows.len() < self.n_elim + self.n_red {
+            return Err(template_error(format!(
+                "{} rows cannot reduce {} eliminated and {} reducible monomials",
+                self.rows.len(),
+                self.n_elim,
+                self.n_red
+            )));
+        }
+        Ok(self)
+    }
+
+    /// `(rows, columns)` of the template matrix.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.rows.len(), self.n_elim + self.n_red + self.basis.len())
+    }
+
+    /// `|B|`, the size of the action matrix (and the number of candidates of a solve).
+    pub fn basis_size(&self) -> usize {
+        self.basis.len()
+    }
+
+    /// The number of terms equation `i` must be given (the length of its support).
+    pub fn terms(&self, i: usize) -> Option<usize> {
+        self.supports.get(i).map(Vec::len)
+    }
+
+    /// The action matrix `A` of one instance (`coeffs[i][t]`: coefficient of term `t` of the
+    /// support of equation `i`), and the probe error of its elimination
+    /// ([`TemplateSolve::elimination_error`]).
+    pub fn action_matrix(&self, coeffs: &[&[f64]]) -> Result<(Mat<f64>, f64), BezoutianError> {
+        if coeffs.len() != self.supports.len() {
+            return Err(BezoutianError::DimensionMismatch {
+                what: "template equations",
+                expected: self.supports.len(),
+                found: coeffs.len(),
+            });
+        }
+        for (c, s) in coeffs.iter().zip(&self.supports) {
+            if c.len() != s.len() {
+                return Err(BezoutianError::DimensionMismatch {
+                    what: "template equation terms",
+                    expected: s.len(),
+                    found: c.len(),
+                });
+            }
+            if c.iter().any(|x| !x.is_finite()) {
+                return Err(BezoutianError::NonFinite {
+                    what: "template coefficients",
+                });
+            }
+        }
+        let norms: Vec<f64> = coeffs
+            .iter()
+            .map(|c| c.iter().map(|x| x * x).sum::<f64>().sqrt())
+            .collect();
+        if norms.contains(&0.0) {
+            return Err(BezoutianError::ZeroPolynomial {
+                what: "a template equation",
+            });
+        }
+        let (m, ncols) = self.shape();
+        let left = self.n_elim + self.n_red;
+        if m < left {
+            return Err(template_error(format!(
+                "{m} rows cannot reduce {} eliminated and {} reducible monomials (drop the \
+                 redundant eliminated columns with `with_redundant`)",
+                self.n_elim, self.n_red
+            )));
+        }
+        let nb = self.basis.len();
+        let mut mb = Mat::<f64>::zeros(m, nb);
+        let (y, error) = if m == left {
+            let sp = self.sparse()?;
+            let mut val = vec![0.0; sp.row_idx.len()];
+            for (row, (i, cols)) in self.rows.iter().enumerate() {
+                let scale = 1.0 / norms[*i];
+                for ((c, &col), &slot) in coeffs[*i].iter().zip(cols).zip(&sp.slots[row]) {
+                    if col == usize::MAX {
+                        continue;
+                    } else if col < left {
+                        val[slot] = c * scale;
+                    } else {
+                        mb[(row, col - left)] += c * scale;
+                    }
+                }
+            }
+            let pattern =
+                SymbolicSparseColMatRef::new_checked(m, left, &sp.col_ptr, None, &sp.row_idx);
+            let mat = SparseColMatRef::new(pattern, &val);
+            let mut work = sp
+                .pool
+                .lock()
+                .ok()
+                .and_then(|mut p| p.pop())
+                .unwrap_or_else(|| Work {
+                    numeric: NumericLu::new(),
+                    mem: MemBuffer::new(sp.scratch),
+                });
+            let Work { numeric, mem } = &mut work;
+            let lu = sp
+                .symbolic
+                .factorize_numeric_lu(
+                    numeric,
+                    mat,
+                    Par::Seq,
+                    MemStack::new(mem),
+                    Default::default(),
+                )
+                .map_err(|e| {
+                    template_error(format!(
+                        "the elimination is singular ({e:?}): this instance is not generic for \
+                         the template"
+                    ))
+                })?;
+            // probe: z solves M z = M x
+            let x = probe(left);
+            let mut z = Mat::<f64>::zeros(left, 1);
+            for c in 0..left {
+                for k in sp.col_ptr[c]..sp.col_ptr[c + 1] {
+                    z[(sp.row_idx[k], 0)] += val[k] * x[c];
+                }
+            }
+            lu.solve_in_place_with_conj(Conj::No, z.as_mut(), Par::Seq, MemStack::new(mem));
+            let mut y = mb;
+            lu.solve_in_place_with_conj(Conj::No, y.as_mut(), Par::Seq, MemStack::new(mem));
+            if let Ok(mut p) = sp.pool.lock() {
+                p.push(work);
+            }
+            (y, probe_error(&x, &z))
+        } else {
+            let mut ml = Mat::<f64>::zeros(m, left);
+            for (row, (i, cols)) in self.rows.iter().enumerate() {
+                let scale = 1.0 / norms[*i];
+                for (c, &col) in coeffs[*i].iter().zip(cols) {
+                    if col == usize::MAX {
+                        continue;
+                    } else if col < left {
+                        ml[(row, col)] += c * scale;
+                    } else {
+                        mb[(row, col - left)] += c * scale;
+                    }
+                }
+            }
+            let x = probe(left);
+            let xm = Mat::<f64>::from_fn(left, 1, |i, _| x[i]);
+            let mut z = &ml * &xm;
+            let qr = ml.qr();
+            qr.solve_lstsq_in_place(z.as_mut());
+            let mut rhs = mb;
+            qr.solve_lstsq_in_place(rhs.as_mut());
+            (
+                rhs.subrows(0, left).to_owned(),
+                probe_error(&x, &z.subrows(0, left).to_owned()),
+            )
+        };
+        debug_assert_eq!(ncols, left + nb);
+        let mut a = Mat::<f64>::zeros(nb, nb);
+        for (beta, img) in self.image.iter().enumerate() {
+            match *img {
+                Ok(j) => a[(beta, j)] = 1.0,
+                Err(r) => {
+                    for j in 0..nb {
+                        a[(beta, j)] = -y[(self.n_elim + r, j)];
+                    }
+                }
+            }
+        }
+        Ok((a, error))
+    }
+
+    /// The sparse pattern of `[M_E | M_R]` and its symbolic LU (a fill-reducing column order),
+    /// computed once.
+    fn sparse(&self) -> Result<&SparseElim, BezoutianError> {
+        self.sparse
+            .get_or_init(|| {
+                let left = self.n_elim + self.n_red;
+                let mut entries = Vec::new();
+                for (row, (_, cols)) in self.rows.iter().enumerate() {
+                    for (t, &col) in cols.iter().enumerate() {
+                        if col < left {
+                            entries.push((col, row, t));
+                        }
+                    }
+                }
+                entries.sort_unstable();
+                let mut col_ptr = vec![0usize; left + 1];
+                let mut row_idx = Vec::with_capacity(entries.len());
+                let mut slots: Vec<Vec<usize>> = self
+                    .rows
+                    .iter()
+                    .map(|(_, c)| vec![usize::MAX; c.len()])
+                    .collect();
+                for (k, &(col, row, t)) in entries.iter().enumerate() {
+                    col_ptr[col + 1] = k + 1;
+                    row_idx.push(row);
+                    slots[row][t] = k;
+                }
+                for c in 0..left {
+                    col_ptr[c + 1] = col_ptr[c + 1].max(col_ptr[c]);
+                }
+                let pattern = SymbolicSparseColMatRef::new_checked(
+                    self.rows.len(),
+                    left,
+                    &col_ptr,
+                    None,
+                    &row_idx,
+                );
+                let symbolic = factorize_symbolic_lu(pattern, Default::default())
+                    .map_err(|e| format!("{e:?}"))?;
+                let nb = self.basis.len();
+                let scratch = symbolic
+                    .factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default())
+                    .or(symbolic.solve_in_place_scratch::<f64>(nb.max(1), Par::Seq));
+                Ok(SparseElim {
+                    col_ptr,
+                    row_idx,
+                    slots,
+                    symbolic,
+                    scratch,
+                    pool: Mutex::new(Vec::new()),
+                })
+            })
+            .as_ref()
+            .map_err(|e| template_error(format!("symbolic LU of the template: {e}")))
+    }
+
+    /// Every eigenpair of the action matrix of one instance, read as a point. The roots of
+    /// the system are among the candidates (see the module documentation); spurious ones are
+    /// for the caller to remove by substitution.
+    pub fn solve(
+        &self,
+        coeffs: &[&[f64]],
+        opts: &TemplateOptions,
+    ) -> Result<TemplateSolve, BezoutianError> {
+        let (a, elimination_error) = self.action_matrix(coeffs)?;
+        if elimination_error.is_nan() || elimination_error > opts.max_elimination_error {
+            return Err(template_error(format!(
+                "the elimination lost every digit (probe error {elimination_error:.1e} > \
+                 {:.0e}): this instance is not generic for the template",
+                opts.max_elimination_error
+            )));
+        }
+        let nb = self.basis.len();
+        let norm_a = a.norm_l2();
+        if !norm_a.is_finite() {
+            return Err(template_error(
+                "the action matrix is not finite: this instance is not generic for the template"
+                    .into(),
+            ));
+        }
+        let mut used_qz = false;
+        // the eigenvectors of D⁻¹ A D, scaled back by D
+        let (ab, d) = balance(&a);
+        let pairs: Vec<(Complex64, Vec<Complex64>, f64)> = match ab.eigen() {
+            Ok(e) => {
+                let s = e.S();
+                let u = e.U();
+                let vecs: Vec<Vec<Complex64>> = (0..nb)
+                    .map(|j| (0..nb).map(|i| u[(i, j)] * d[i]).collect())
+                    .collect();
+                let res = action_residuals(&a, s, &vecs, norm_a);
+                vecs.into_iter()
+                    .zip(res)
+                    .enumerate()
+                    .map(|(j, (v, r))| (s[j], v, r))
+                    .collect()
+            }
+            Err(_) => Vec::new(),
+        };
+        let pairs = if pairs.len() == nb && pairs.iter().all(|p| p.2 <= opts.residual_tol) {
+            pairs
+        } else {
+            used_qz = true;
+            let id = Mat::<f64>::identity(nb, nb);
+            let popts = PencilOptions {
+                residual_tol: opts.residual_tol,
+                ..PencilOptions::default()
+            };
+            let e = generalized_eigen_checked(a.as_ref(), id.as_ref(), &popts)?;
+            e.pairs
+                .into_iter()
+                .filter_map(|p| {
+                    let lam = p.value()?;
+                    Some((lam, p.vector, p.residual))
+                })
+                .collect()
+        };
+        let mut pairs = pairs;
+        let resolved = self.resolve_clusters(&a, norm_a, &mut pairs, opts.cluster_tol);
+        // faer's kernels can leave the vector unit slowing later scalar code
+        crate::pencil::settle_vector_unit();
+        let candidates = pairs
+            .into_iter()
+            .map(|(lam, v, res)| TemplateRoot {
+                point: self.read_point(&v),
+                eigenvalue: lam,
+                eigen_residual: res,
+            })
+            .collect();
+        Ok(TemplateSolve {
+            candidates,
+            elimination_error,
+            used_qz,
+            resolved,
+        })
+    }
+
+    /// The coordinates of an eigenvector `v`: `x_j = v[x_j β] / v[β]` with the basis pair
+    /// `(β, x_j β)` of largest `|v[β]|`. The eigenvector's error is about `ε ‖v‖` in every
+    /// entry, so the ratio of two large entries keeps the most digits; `v[x_j]/v[1]` would lose
+    /// them all for a root far from the origin, whose vector is dominated by high degrees.
+    fn read_point(&self, v: &[Complex64]) -> Vec<Complex64> {
+        (0..self.nvars)
+            .map(|j| {
+                let (b, xb) = self.shifts[j]
+                    .iter()
+                    .copied()
+                    .max_by(|p, q| v[p.0].norm_sqr().total_cmp(&v[q.0].norm_sqr()))
+                    .unwrap_or((self.one, self.coords[j]));
+                v[xb] / v[b]
+            })
+            .collect()
+    }
+
+    /// Recomputes the eigenvectors of clusters of nearly equal eigenvalues with a second
+    /// variable (see [`TemplateOptions::cluster_tol`]); returns how many vectors were replaced.
+    fn resolve_clusters(
+        &self,
+        a: &Mat<f64>,
+        norm_a: f64,
+        pairs: &mut [(Complex64, Vec<Complex64>, f64)],
+        tol: f64,
+    ) -> usize {
+        let n = pairs.len();
+        let mut group: Vec<usize> = (0..n).collect();
+        fn find(g: &mut [usize], i: usize) -> usize {
+            let mut r = i;
+            while g[r] != r {
+                r = g[r];
+            }
+            g[i] = r;
+            r
+        }
+        for i in 0..n {
+            for j in 0..i {
+                let (li, lj) = (pairs[i].0, pairs[j].0);
+                if (li - lj).norm() <= tol * li.norm().max(lj.norm()).max(1.0) {
+                    let (ri, rj) = (find(&mut group, i), find(&mut group, j));
+                    group[ri] = rj;
+                }
+            }
+        }
+        // the second variable: the one with most basis pairs
+        let Some(second) = (0..self.nvars)
+            .filter(|&j| j != self.action)
+            .max_by_key(|&j| self.shifts[j].len())
+        else {
+            return 0;
+        };
+        let shifts = &self.shifts[second];
+        let mut replaced = 0;
+        for root in 0..n {
+            let members: Vec<usize> = (0..n).filter(|&i| find(&mut group, i) == root).collect();
+            let k = members.len();
+            if k < 2 || shifts.len() < k {
+                continue;
+            }
+            // G = V_βᴴ V_{xβ}, H = V_βᴴ V_β
+            let g = Mat::<Complex64>::from_fn(k, k, |r, c| {
+                shifts
+                    .iter()
+                    .map(|&(b, xb)| pairs[members[r]].1[b].conj() * pairs[members[c]].1[xb])
+                    .sum()
+            });
+            let h = Mat::<Complex64>::from_fn(k, k, |r, c| {
+                shifts
+                    .iter()
+                    .map(|&(b, _)| pairs[members[r]].1[b].conj() * pairs[members[c]].1[b])
+                    .sum()
+            });
+            let m = h.partial_piv_lu().solve(&g);
+            let Ok(e) = m.eigen() else {
+                continue;
+            };
+            let u = e.U();
+            let new: Vec<Vec<Complex64>> = (0..k)
+                .map(|c| {
+                    (0..pairs[members[0]].1.len())
+                        .map(|i| (0..k).map(|r| pairs[members[r]].1[i] * u[(r, c)]).sum())
+                        .collect()
+                })
+                .collect();
+            for (slot, v) in members.iter().zip(new) {
+                if v.iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
+                    let lam = pairs[*slot].0;
+                    pairs[*slot].2 = action_residual(a, lam, &v, norm_a);
+                    pairs[*slot].1 = v;
+                    replaced += 1;
+                }
+            }
+        }
+        replaced
+    }
+
+    /// Number of variables.
+    pub fn nvars(&self) -> usize {
+        self.nvars
+    }
+
+    /// Index of the action variable.
+    pub fn action(&self) -> usize {
+        self.action
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Col {
+    Elim(usize),
+    Red(usize),
+    Basis(usize),
+}
+
+/// The sparse elimination's fixed data: CSC pattern of `[M_E | M_R]`, where each row's terms
+/// go (`slots[row][term]`, `usize::MAX` for basis columns), the symbolic LU (fill-reducing
+/// column order, supernodes), and a pool of numeric workspaces reused across solves (their
+/// allocation was an eighth of a solve).
+struct SparseElim {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    slots: Vec<Vec<usize>>,
+    symbolic: SymbolicLu<usize>,
+    scratch: faer::dyn_stack::StackReq,
+    pool: Mutex<Vec<Work>>,
+}
+
+impl std::fmt::Debug for SparseElim {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SparseElim")
+            .field("columns", &(self.col_ptr.len() - 1))
+            .field("nonzeros", &self.row_idx.len())
+            .finish_non_exhaustive()
+    }
+}
+
+/// One numeric LU's storage.
+struct Work {
+    numeric: NumericLu<usize, f64>,
+    mem: MemBuffer,
+}
+
+/// Balancing (Parlett & Reinsch 1969, as LAPACK's `dgebal` without permutations): a diagonal
+/// `D` of powers of two such that the off-diagonal row and column norms of `D⁻¹ A D` are
+/// comparable. An action matrix mixes monomials of different degrees, so its entries span many
+/// orders of magnitude; balancing does not change the eigenvalues and makes the computed
+/// eigenvectors (`D` times those of the balanced matrix) far more accurate.
+fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
+    let n = a.nrows();
+    let mut b = a.clone();
+    let mut d = vec![1.0f64; n];
+    for _sweep in 0..20 {
+        let mut changed = false;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0f64, 0.0f64);
+            for k in 0..n {
+                if k != i {
+                    c += b[(k, i)].abs();
+                    r += b[(i, k)].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let mut f = 1.0f64;
+            let s = c + r;
+            let (mut c2, mut r2) = (c, r);
+            while c2 < r2 / 2.0 {
+                c2 *= 2.0;
+                r2 /= 2.0;
+                f *= 2.0;
+            }
+            while c2 >= r2 * 2.0 {
+                c2 /= 2.0;
+                r2 *= 2.0;
+                f /= 2.0;
+            }
+            if c2 + r2 < 0.95 * s {
+                changed = true;
+                d[i] *= f;
+                for k in 0..n {
+                    b[(i, k)] /= f;
+                    b[(k, i)] *= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    (b, d)
+}
+
+/// A fixed pseudo-random probe vector with entries in [1, 2) (a Weyl sequence).
+fn probe(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| 1.0 + ((i as f64 + 1.0) * 0.618_033_988_749_895).fract())
+        .collect()
+}
+
+fn probe_error(x: &[f64], z: &Mat<f64>) -> f64 {
+    let mut d = 0.0f64;
+    let mut nx = 0.0f64;
+    for (i, xi) in x.iter().enumerate() {
+        let e = (z[(i, 0)] - xi).abs();
+        if !e.is_finite() {
+            return f64::INFINITY;
+        }
+        d = d.max(e);
+        nx = nx.max(xi.abs());
+    }
+    if d.is_finite() { d / nx } else { f64::INFINITY }
+}
+
+/// [`action_residual`] of every pair at once: `A (Re V)` and `A (Im V)` as two real products.
+fn action_residuals(
+    a: &Mat<f64>,
+    lams: faer::diag::DiagRef<'_, Complex64>,
+    vecs: &[Vec<Complex64>],
+    norm_a: f64,
+) -> Vec<f64> {
+    let n = a.nrows();
+    let k = vecs.len();
+    let vr = Mat::<f64>::from_fn(n, k, |i, j| vecs[j][i].re);
+    let vi = Mat::<f64>::from_fn(n, k, |i, j| vecs[j][i].im);
+    let (ar, ai) = (a * &vr, a * &vi);
+    (0..k)
+        .map(|j| {
+            let lam = lams[j];
+            let (mut r2, mut v2) = (0.0, 0.0);
+            for i in 0..n {
+                let av = Complex64::new(ar[(i, j)], ai[(i, j)]);
+                r2 += (av - lam * vecs[j][i]).norm_sqr();
+                v2 += vecs[j][i].norm_sqr();
+            }
+            r2.sqrt() / (norm_a.max(f64::MIN_POSITIVE) * v2.sqrt().max(f64::MIN_POSITIVE))
+        })
+        .collect()
+}
+
+fn action_residual(a: &Mat<f64>, lam: Complex64, v: &[Complex64], norm_a: f64) -> f64 {
+    let n = v.len();
+    let mut r2 = 0.0;
+    for i in 0..n {
+        let mut s = -lam * v[i];
+        for (j, vj) in v.iter().enumerate() {
+            s += a[(i, j)] * vj;
+        }
+        r2 += s.norm_sqr();
+    }
+    let nv = v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+    r2.sqrt() / (norm_a.max(f64::MIN_POSITIVE) * nv.max(f64::MIN_POSITIVE))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Monomials of total degree ≤ 2 in (x, y): the support of a dense conic.
+    fn conic_support() -> Vec<Vec<u32>> {
+        vec![
+            vec![2, 0],
+            vec![1, 1],
+            vec![0, 2],
+            vec![1, 0],
+            vec![0, 1],
+            vec![0, 0],
+        ]
+    }
+
+    /// Two conics: rows f, x f, y f, g, x g, y g (degree 3, 6 × 10); basis {1, x, y, xy},
+    /// action x, so R = {x², x²y} and E = {y², x³, xy², y³}.
+    fn conics() -> EliminationTemplate {
+        let m = |a, b| vec![a, b];
+        EliminationTemplate::new(
+            2,
+            vec![conic_support(), conic_support()],
+            vec![
+                (0, m(0, 0)),
+                (0, m(1, 0)),
+                (0, m(0, 1)),
+                (1, m(0, 0)),
+                (1, m(1, 0)),
+                (1, m(0, 1)),
+            ],
+            vec![m(0, 0), m(1, 0), m(0, 1), m(1, 1)],
+            0,
+        )
+        .unwrap()
+    }
+
+    fn eval(c: &[f64], x: Complex64, y: Complex64) -> Complex64 {
+        c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x + c[4] * y + c[5]
+    }
+
+    #[test]
+    fn shape_of_the_conic_template() {
+        let t = conics();
+        assert_eq!(t.shape(), (6, 10));
+        assert_eq!(t.basis_size(), 4);
+        assert_eq!(t.terms(0), Some(6));
+    }
+
+    #[test]
+    fn malformed_templates_are_refused() {
+        let m = |a, b| vec![a, b];
+        let no_one = EliminationTemplate::new(
+            2,
+            vec![conic_support()],
+            vec![(0, m(0, 0))],
+            vec![m(1, 0), m(0, 1)],
+            0,
+        );
+        assert!(matches!(no_one, Err(BezoutianError::Template { .. })));
+        let bad_row = EliminationTemplate::new(
+            2,
+            vec![conic_support()],
+            vec![(3, m(0, 0))],
+            vec![m(0, 0), m(1, 0), m(0, 1)],
+            0,
+        );
+        assert!(matches!(bad_row, Err(BezoutianError::Template { .. })));
+        // x·xy = x²y occurs in no row of a template of f and g alone
+        let unreduced = EliminationTemplate::new(
+            2,
+            vec![conic_support(), conic_support()],
+            vec![(0, m(0, 0)), (1, m(0, 0))],
+            vec![m(0, 0), m(1, 0), m(0, 1), m(1, 1)],
+            0,
+        );
+        assert!(matches!(unreduced, Err(BezoutianError::Template { .. })));
+        let bad_action = EliminationTemplate::new(2, vec![], vec![], vec![m(0, 0)], 2);
+        assert!(matches!(
+            bad_action,
+            Err(BezoutianError::BadVariable { .. })
+        ));
+    }
+
+    #[test]
+    fn wrong_coefficient_counts_are_refused() {
+        let t = conics();
+        let f = [1.0, 0.0, 1.0, 0.0, 0.0, -1.0];
+        assert!(matches!(
+            t.solve(&[&f], &TemplateOptions::default()),
+            Err(BezoutianError::DimensionMismatch { .. })
+        ));
+        assert!(matches!(
+            t.solve(&[&f, &f[..5]], &TemplateOptions::default()),
+            Err(BezoutianError::DimensionMismatch { .. })
+        ));
+        let nan = [f64::NAN; 6];
+        assert!(matches!(
+            t.solve(&[&f, &nan], &TemplateOptions::default()),
+            Err(BezoutianError::NonFinite { .. })
+        ));
+    }
+
+    #[test]
+    fn a_template_that_does_not_reduce_this_instance_is_refused() {
+        // f = g: the 6 rows have rank 3, the elimination is singular
+        let t = conics();
+        let f = [1.0, 0.2, 1.0, 0.1, -0.3, -1.0];
+        let e = t.solve(&[&f, &f], &TemplateOptions::default());
+        assert!(matches!(e, Err(BezoutianError::Template { .. })), "{e:?}");
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Two random conics through two planted points: both are among the candidates, and
+        /// every candidate is a common root (four roots, four candidates).
+        #[test]
+        fn planted_roots_of_two_conics_are_recovered(
+            f in proptest::collection::vec(-1.0f64..1.0, 6),
+            g in proptest::collection::vec(-1.0f64..1.0, 6),
+            p in proptest::collection::vec(-2.0f64..2.0, 4),
+        ) {
+            // make both conics pass through (p0, p1) and (p2, p3): solve for the linear terms'
+            // last two coefficients (c4 y + c5), a 2×2 system in (c4, c5)
+            let plant = |c: &[f64]| -> Option<Vec<f64>> {
+                let part = |x: f64, y: f64| c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x;
+                let (x1, y1, x2, y2) = (p[0], p[1], p[2], p[3]);
+                let det = y1 - y2;
+                if det.abs() < 0.1 { return None; }
+                let c4 = -(part(x1, y1) - part(x2, y2)) / det;
+                let c5 = -part(x1, y1) - c4 * y1;
+                Some(vec![c[0], c[1], c[2], c[3], c4, c5])
+            };
+            let (Some(f), Some(g)) = (plant(&f), plant(&g)) else { return Ok(()); };
+            let t = conics();
+            let s = match t.solve(&[&f, &g], &TemplateOptions::default()) {
+                Ok(s) => s,
+                // a near-singular elimination is refused, never answered wrongly
+                Err(BezoutianError::Template { .. }) => return Ok(()),
+                Err(e) => panic!("{e}"),
+            };
+            prop_assume!(s.elimination_error < 1e-8);
+            prop_assert_eq!(s.candidates.len(), 4);
+            let scale = f.iter().chain(&g).fold(0.0f64, |m, x| m.max(x.abs()));
+            for c in &s.candidates {
+                let (x, y) = (c.point[0], c.point[1]);
+                let size = 1.0 + x.norm_sqr() + y.norm_sqr();
+                prop_assert!(eval(&f, x, y).norm() < 1e-7 * scale * size);
+                prop_assert!(eval(&g, x, y).norm() < 1e-7 * scale * size);
+                prop_assert!((c.eigenvalue - x).norm() < 1e-7 * size.sqrt());
+            }
+            for (x0, y0) in [(p[0], p[1]), (p[2], p[3])] {
+                let hit = s.candidates.iter().any(|c| {
+                    (c.point[0] - x0).norm() + (c.point[1] - y0).norm() < 1e-6
+                });
+                prop_assert!(hit, "planted root ({x0}, {y0}) not found");
+            }
+        }
+    }
+}
