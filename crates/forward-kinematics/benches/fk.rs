@@ -1,21 +1,69 @@
-//! Forward kinematics benchmarks: every assembly mode of Dietmaier's platform, and tracking Newton.
+//! Forward kinematics benchmarks: every assembly mode of Dietmaier's platform (elimination, the
+//! default; homotopy), of a planar design (the planar template), and tracking Newton.
 //!
 //! `cargo bench -p forward-kinematics --bench fk`
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use forward_kinematics::{SolveOptions, TrackOptions, dietmaier_1998, solve_all, track};
+use forward_kinematics::{
+    Method, Route, SolveOptions, TrackOptions, dietmaier_1998, solve_all, track,
+};
 use nalgebra::{Unit, Vector3};
 use platform_model::{Pose, builtin};
 
 fn bench(c: &mut Criterion) {
     let (g, lengths) = dietmaier_1998();
+    for (name, method, route) in [
+        (
+            "all 40 modes, Dietmaier (elimination)",
+            Method::Auto,
+            Route::Elimination,
+        ),
+        (
+            "all 40 modes, Dietmaier (homotopy)",
+            Method::Homotopy,
+            Route::Homotopy,
+        ),
+    ] {
+        let opts = SolveOptions {
+            method,
+            ..SolveOptions::default()
+        };
+        let all = solve_all(&g, &lengths, &opts).unwrap();
+        assert_eq!(all.real().count(), 40);
+        assert_eq!(all.route, route);
+        c.bench_function(name, |b| {
+            b.iter(|| solve_all(black_box(&g), black_box(&lengths), &opts).unwrap())
+        });
+    }
+    // a planar design without symmetry: the nominal built-in robot with its joints moved
+    // within their planes
+    let g0 = builtin("nategh-agheli-2009").unwrap();
+    let jiggle = |p: &Vector3<f64>, i: usize, s: f64| {
+        p + Vector3::new(
+            10.0 * (s * i as f64).sin(),
+            10.0 * (1.3 * s * i as f64).cos(),
+            0.0,
+        )
+    };
+    let planar = platform_model::Geometry::new(
+        "planar",
+        std::array::from_fn(|i| jiggle(&g0.base()[i], i, 1.7)),
+        std::array::from_fn(|i| jiggle(&g0.platform()[i], i, 0.7)),
+        *g0.home(),
+    )
+    .unwrap();
+    let pl = planar.leg_lengths(&planar.home().rotated_about(
+        &Vector3::new(20.0, 0.0, 500.0),
+        &Unit::new_normalize(Vector3::new(0.3, -0.2, 1.0)),
+        0.15,
+    ));
     let opts = SolveOptions::default();
-    let all = solve_all(&g, &lengths, &opts).unwrap();
-    assert_eq!(all.real().count(), 40);
-    c.bench_function("all 40 modes, Dietmaier", |b| {
-        b.iter(|| solve_all(black_box(&g), black_box(&lengths), &opts).unwrap())
+    let all = solve_all(&planar, &pl, &opts).unwrap();
+    assert_eq!(all.route, Route::Elimination, "{:?}", all.elimination_note);
+    c.bench_function("all 40 modes, planar design (elimination)", |b| {
+        b.iter(|| solve_all(black_box(&planar), black_box(&pl), &opts).unwrap())
     });
 
     let robot = builtin("nategh-agheli-2009-measured").unwrap();

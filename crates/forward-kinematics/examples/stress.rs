@@ -1,8 +1,11 @@
 //! Certification rate of `solve_all` on random platforms with a planted pose.
 //!
 //! ```text
-//! cargo run --release -p forward-kinematics --example stress -- [N] [SEED] [auto|elimination|homotopy]
+//! cargo run --release -p forward-kinematics --example stress -- [N] [SEED] [auto|elimination|homotopy] [general|planar-base|planar-platform|planar]
 //! ```
+//!
+//! The last argument flattens the base joints, the platform joints or both onto their planes
+//! (z = 0): the common designs, special for the elimination (see `src/elimination.rs`).
 //!
 //! Random 6-6 platforms (base joints on a 300 mm circle, platform joints on a 150 mm circle,
 //! angles, radii and heights jittered), a random pose near 500 mm height tilted up to 25°.
@@ -33,6 +36,13 @@ fn main() {
         method,
         ..SolveOptions::default()
     };
+    let (flat_base, flat_platform) = match std::env::args().nth(4).as_deref() {
+        None | Some("general") => (false, false),
+        Some("planar-base") => (true, false),
+        Some("planar-platform") => (false, true),
+        Some("planar") => (true, true),
+        Some(s) => panic!("shape {s}: general, planar-base, planar-platform or planar"),
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut by_elimination, mut notes) = (0, Vec::new());
     let mut loose = Vec::new();
@@ -43,6 +53,17 @@ fn main() {
     for k in 0..n {
         let (g, pose) = common::random_platform(&mut rng);
         let Ok(g) = g else {
+            continue;
+        };
+        let flat = |p: &nalgebra::Vector3<f64>, yes: bool| {
+            nalgebra::Vector3::new(p.x, p.y, if yes { 0.0 } else { p.z })
+        };
+        let Ok(g) = platform_model::Geometry::new(
+            "random",
+            std::array::from_fn(|i| flat(&g.base()[i], flat_base)),
+            std::array::from_fn(|i| flat(&g.platform()[i], flat_platform)),
+            *g.home(),
+        ) else {
             continue;
         };
         let l = g.leg_lengths(&pose);

@@ -1,7 +1,15 @@
-"""Finds the elimination template of src/elimination.rs and writes src/template_data.rs.
+"""Finds the elimination templates of src/elimination.rs and writes src/template_data.rs.
 
     pip install python-flint
-    python3 research/template.py            # from crates/forward-kinematics; about 90 s
+    python3 research/template.py                     # from crates/forward-kinematics; ~70 s
+    python3 research/template.py --planar-platform   # src/template_planar_data.rs
+    python3 research/template.py --planar-both       # src/template_planar_both_data.rs
+
+`--planar-platform` makes the instance's platform points planar (b_i = (x, y, 0)): the common
+design, for which the general template's elimination is singular (its products have rank
+relations that generic data do not), so it gets a template of its own; `--planar-both` makes
+the base planar too (a_i = (x, y, 0)), the most common design, for which the planar-platform
+template is singular in turn. (A planar base alone is generic enough for the general template.)
 
 Everything is exact, over the prime field F_p (p = 30011), on a random instance of the FK
 equations with a planted root (a generic instance: a template that works for it works for almost
@@ -39,7 +47,13 @@ import flint
 P = 30011
 NV = 6  # a, b, c, u, v, w
 KQ, KT, ACTION = 4, 3, 0
-OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src", "template_data.rs")
+BOTH = "--planar-both" in sys.argv
+PLANAR = "--planar-platform" in sys.argv or BOTH
+FLAG = "--planar-both" if BOTH else "--planar-platform" if PLANAR else ""
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src",
+                   {"": "template_data.rs", "--planar-platform": "template_planar_data.rs",
+                    "--planar-both": "template_planar_both_data.rs"}[FLAG])
 
 
 def inv(x):
@@ -115,6 +129,12 @@ def system(rng):
     n = total([one, prod(a, a), prod(b, b), prod(c, c)])
     base = [[0, 0, 0]] + [[rng.randrange(P) for _ in range(3)] for _ in range(5)]
     plat = [[0, 0, 0]] + [[rng.randrange(P) for _ in range(3)] for _ in range(5)]
+    if PLANAR:
+        for p_ in plat:
+            p_[2] = 0
+    if BOTH:
+        for p_ in base:
+            p_[2] = 0
     root = [rng.randrange(P) for _ in range(NV)]
     ninv = inv(evaluate(n, root))
     rv = [[evaluate(rt[i][j], root) * ninv % P for j in range(3)] for i in range(3)]
@@ -257,8 +277,11 @@ def main():
     fmt = lambda m: "[" + ", ".join(str(x) for x in m) + "]"
     kept = sorted((tags[j] for j in sel), key=lambda r: (r[0], sum(r[1]), [-x for x in r[1]]))
     out = [
-        "//! The elimination template of `elimination.rs`, written by `research/template.py`"
-        " (do not edit).\n",
+        "//! The elimination template of `elimination.rs`"
+        + (" for planar base and platform (`a_i = (x, y, 0)`, `b_i = (x, y, 0)`)" if BOTH
+           else " for a planar platform (`b_i = (x, y, 0)`)" if PLANAR else "")
+        + ", written by `research/template.py`" + (" " + FLAG if FLAG else "")
+        + " (do not edit).\n",
         "//! Exponents are of `(a, b, c, u, v, w)`; equation 0 is leg 1, equations 1..5 legs"
         " 2..6.\n\n",
         f"/// Monomials of `f₀ = u² + v² + w² − ℓ₁²`.\n"
@@ -277,7 +300,7 @@ def main():
         f"/// Action variable (index into `(a, b, c, u, v, w)`).\n"
         f"pub(crate) const ACTION: usize = {ACTION};\n",
     ]
-    target = sys.argv[1] if len(sys.argv) > 1 else OUT
+    target = ARGS[0] if ARGS else OUT
     with open(target, "w") as fh:
         fh.write("".join(out))
     print(f"wrote {target}")

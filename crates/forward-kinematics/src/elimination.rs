@@ -45,23 +45,85 @@ use num_complex::Complex64 as C;
 
 use crate::quat::{self, Quat};
 use crate::system::{N, Params};
-use crate::template_data as data;
+use crate::template_data as general;
+use crate::template_planar_both_data as both;
+use crate::template_planar_data as planar;
 
-/// The template, built once from `template_data.rs`.
-pub(crate) fn template() -> Result<&'static EliminationTemplate, String> {
-    static T: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
-    T.get_or_init(|| {
+/// Which template: the general one; the one for a planar platform (`bᵢ = (x, y, 0)` in the
+/// pre-rotated frames), for which the general template's elimination is singular; the one for
+/// planar base and platform (`aᵢ = (x, y, 0)` too), the most common design, for which the
+/// planar-platform template is singular in turn. (A planar base alone is generic enough for the
+/// general template: `examples/stress.rs … planar-base`.)
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    General,
+    PlanarPlatform,
+    PlanarBoth,
+}
+
+/// A template's data as `research/template.py` writes it.
+struct Data {
+    support_quadric: &'static [[u8; 6]],
+    support_cubic: &'static [[u8; 6]],
+    rows: &'static [(u8, [u8; 6])],
+    basis: &'static [[u8; 6]],
+    redundant: &'static [[u8; 6]],
+    action: usize,
+}
+
+fn data(kind: Kind) -> Data {
+    match kind {
+        Kind::General => Data {
+            support_quadric: &general::SUPPORT_QUADRIC,
+            support_cubic: &general::SUPPORT_CUBIC,
+            rows: &general::ROWS,
+            basis: &general::BASIS,
+            redundant: &general::REDUNDANT,
+            action: general::ACTION,
+        },
+        Kind::PlanarPlatform => Data {
+            support_quadric: &planar::SUPPORT_QUADRIC,
+            support_cubic: &planar::SUPPORT_CUBIC,
+            rows: &planar::ROWS,
+            basis: &planar::BASIS,
+            redundant: &planar::REDUNDANT,
+            action: planar::ACTION,
+        },
+        Kind::PlanarBoth => Data {
+            support_quadric: &both::SUPPORT_QUADRIC,
+            support_cubic: &both::SUPPORT_CUBIC,
+            rows: &both::ROWS,
+            basis: &both::BASIS,
+            redundant: &both::REDUNDANT,
+            action: both::ACTION,
+        },
+    }
+}
+
+/// The template of `kind`, built once from its data.
+pub(crate) fn template(kind: Kind) -> Result<&'static EliminationTemplate, String> {
+    static GENERAL: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
+    static PLANAR: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
+    static BOTH: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
+    let cell = match kind {
+        Kind::General => &GENERAL,
+        Kind::PlanarPlatform => &PLANAR,
+        Kind::PlanarBoth => &BOTH,
+    };
+    cell.get_or_init(|| {
+        let d = data(kind);
         let ex = |m: &[u8; 6]| m.iter().map(|&e| u32::from(e)).collect::<Vec<u32>>();
-        let cubic: Vec<Vec<u32>> = data::SUPPORT_CUBIC.iter().map(ex).collect();
-        let mut supports = vec![data::SUPPORT_QUADRIC.iter().map(ex).collect::<Vec<_>>()];
+        let cubic: Vec<Vec<u32>> = d.support_cubic.iter().map(ex).collect();
+        let mut supports = vec![d.support_quadric.iter().map(ex).collect::<Vec<_>>()];
         supports.extend(std::iter::repeat_n(cubic, 5));
-        let rows = data::ROWS
+        let rows = d
+            .rows
             .iter()
             .map(|(i, m)| (usize::from(*i), ex(m)))
             .collect();
-        let basis = data::BASIS.iter().map(ex).collect();
-        let redundant: Vec<Vec<u32>> = data::REDUNDANT.iter().map(ex).collect();
-        EliminationTemplate::new(6, supports, rows, basis, data::ACTION)
+        let basis = d.basis.iter().map(ex).collect();
+        let redundant: Vec<Vec<u32>> = d.redundant.iter().map(ex).collect();
+        EliminationTemplate::new(6, supports, rows, basis, d.action)
             .and_then(|t| t.with_redundant(&redundant))
             .map_err(|e| e.to_string())
     })
@@ -69,24 +131,87 @@ pub(crate) fn template() -> Result<&'static EliminationTemplate, String> {
     .map_err(Clone::clone)
 }
 
-/// The two fixed pre-rotations (base, platform) of one attempt.
-fn pre_rotations(attempt: usize) -> (UnitQuaternion<f64>, UnitQuaternion<f64>) {
-    // arbitrary, far from any axis: a design's symmetry planes and zero coordinates are lost
-    const AXES: [([f64; 3], f64, [f64; 3], f64); 3] = [
-        ([0.37, -0.81, 0.45], 1.13, [-0.62, 0.29, 0.73], 2.07),
-        ([0.91, 0.18, -0.37], 2.41, [0.13, -0.55, -0.82], 0.71),
-        ([-0.24, 0.66, 0.71], 0.53, [0.58, 0.77, -0.27], 1.67),
-    ];
-    let (a, ta, b, tb) = AXES[attempt % AXES.len()];
-    let axis = |v: [f64; 3]| nalgebra::Unit::new_normalize(Vector3::new(v[0], v[1], v[2]));
-    (
-        UnitQuaternion::from_axis_angle(&axis(a), ta),
-        UnitQuaternion::from_axis_angle(&axis(b), tb),
-    )
+/// Fixed pre-rotations: arbitrary, far from any axis, so that a design's symmetry planes and
+/// zero coordinates are lost. `(axis, angle)` pairs.
+const ROTATIONS: [([f64; 3], f64); 4] = [
+    ([0.37, -0.81, 0.45], 1.13),
+    ([-0.62, 0.29, 0.73], 2.07),
+    ([0.91, 0.18, -0.37], 2.41),
+    ([0.13, -0.55, -0.82], 0.71),
+];
+
+fn rotation(k: usize) -> UnitQuaternion<f64> {
+    let (v, angle) = ROTATIONS[k % ROTATIONS.len()];
+    let axis = nalgebra::Unit::new_normalize(Vector3::new(v[0], v[1], v[2]));
+    UnitQuaternion::from_axis_angle(&axis, angle)
 }
 
-/// Number of pre-rotation pairs tried before the caller falls back to the homotopy.
-pub(crate) const ATTEMPTS: usize = 2;
+/// A platform is treated as planar when the smallest singular value of its points (relative to
+/// b₁) is below this fraction of the largest: the planar template then solves the flattened
+/// platform and Newton on the exact equations removes the flattening (an offset of 1e-3 of the
+/// platform size moves the roots by about as much, well inside Newton's basin).
+pub(crate) const FLAT: f64 = 1e-3;
+
+/// The plane (through the origin) nearest to five points: its normal, and whether the points
+/// are within [`FLAT`] of it (smallest singular value over the largest).
+fn flatness(points: &[[C; 3]; 6]) -> (Vector3<f64>, bool) {
+    let m = nalgebra::Matrix3x5::from_fn(|k, i| points[i + 1][k].re);
+    let svd = m.svd(true, false);
+    let (mut lo, mut hi, mut normal) = (f64::INFINITY, 0.0f64, Vector3::z());
+    if let Some(u) = svd.u {
+        for k in 0..3 {
+            let s = svd.singular_values[k];
+            hi = hi.max(s);
+            if s < lo {
+                lo = s;
+                normal = u.column(k).into_owned();
+            }
+        }
+    }
+    (normal, lo <= FLAT * hi)
+}
+
+/// A rotation taking the plane of normal `n` onto z = 0, then a fixed turn about z.
+fn onto_plane(n: &Vector3<f64>, turn: f64) -> UnitQuaternion<f64> {
+    let onto = UnitQuaternion::rotation_between(n, &Vector3::z()).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+    });
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn) * onto
+}
+
+/// The attempts for a platform: (template, base pre-rotation, platform pre-rotation). A planar
+/// attempt's rotations first turn the planes onto z = 0.
+pub(crate) fn attempts(target: &Params) -> Vec<(Kind, UnitQuaternion<f64>, UnitQuaternion<f64>)> {
+    let (na, base_flat) = flatness(&target.a);
+    let (nb, platform_flat) = flatness(&target.b);
+    // two attempts of the template that fits, with other rotations: the second finds the roots
+    // the first lost to an ill-conditioned eigenvector (the attempts pool their roots). The
+    // general template is singular for a planar platform, so it is not tried there.
+    if platform_flat && base_flat {
+        vec![
+            (
+                Kind::PlanarBoth,
+                onto_plane(&na, 0.37),
+                onto_plane(&nb, 0.83),
+            ),
+            (
+                Kind::PlanarBoth,
+                onto_plane(&na, 1.91),
+                onto_plane(&nb, 2.64),
+            ),
+        ]
+    } else if platform_flat {
+        vec![
+            (Kind::PlanarPlatform, rotation(0), onto_plane(&nb, 0.83)),
+            (Kind::PlanarPlatform, rotation(2), onto_plane(&nb, 2.64)),
+        ]
+    } else {
+        vec![
+            (Kind::General, rotation(0), rotation(1)),
+            (Kind::General, rotation(2), rotation(3)),
+        ]
+    }
+}
 
 /// Index of the q-monomial `a^i b^j c^k` (total degree ≤ 2) in `1, a, b, c, a², ab, ac, b², bc, c²`.
 fn qmono(e: [u8; 3]) -> Option<usize> {
@@ -166,45 +291,55 @@ fn dense_index(m: &[u8; 6]) -> Option<usize> {
     Some(4 * qmono([m[0], m[1], m[2]])? + t)
 }
 
-/// The coefficients of `f₀..f₅` on the template's supports, for pre-rotated data.
+/// The coefficients of `f₀..f₅` on the supports of template `kind`, for pre-rotated data.
 pub(crate) fn coefficients(
+    kind: Kind,
     a: &[Vector3<f64>; 6],
     b: &[Vector3<f64>; 6],
     l2: &[f64; 6],
 ) -> Vec<Vec<f64>> {
+    let d = data(kind);
     let mut out = Vec::with_capacity(6);
     out.push(
-        data::SUPPORT_QUADRIC
+        d.support_quadric
             .iter()
             .map(|m| if m[3..] == [0, 0, 0] { -l2[0] } else { 1.0 })
             .collect(),
     );
     for i in 1..6 {
-        let d = cubic_dense(&a[i], &b[i], l2[0], l2[i]);
+        let dense = cubic_dense(&a[i], &b[i], l2[0], l2[i]);
         out.push(
-            data::SUPPORT_CUBIC
+            d.support_cubic
                 .iter()
-                .map(|m| dense_index(m).map_or(0.0, |k| d[k]))
+                .map(|m| dense_index(m).map_or(0.0, |k| dense[k]))
                 .collect(),
         );
     }
     out
 }
 
-/// Candidates (Study parameters of the normalised frames of `norm`, not yet on the patch) from
-/// the template, for one pre-rotation attempt.
-pub(crate) fn candidates(target: &Params, attempt: usize) -> Result<Vec<[C; N]>, String> {
-    let t = template()?;
-    let (p, q) = pre_rotations(attempt);
+/// Candidates (Study parameters of the normalised frames, not yet on the patch) from template
+/// `kind` with base and platform pre-rotations `p` and `q`. For the planar template the
+/// rotated platform is flattened onto z = 0 (the caller refines on the exact equations).
+pub(crate) fn candidates(
+    target: &Params,
+    kind: Kind,
+    p: UnitQuaternion<f64>,
+    q: UnitQuaternion<f64>,
+) -> Result<Vec<[C; N]>, String> {
+    let t = template(kind)?;
     let (pm, qm): (Matrix3<f64>, Matrix3<f64>) = (
         p.to_rotation_matrix().into_inner(),
         q.to_rotation_matrix().into_inner(),
     );
     let re = |v: &[C; 3]| Vector3::new(v[0].re, v[1].re, v[2].re);
     let a: [Vector3<f64>; 6] = std::array::from_fn(|i| pm * re(&target.a[i]));
-    let b: [Vector3<f64>; 6] = std::array::from_fn(|i| qm * re(&target.b[i]));
+    let flat = |v: Vector3<f64>, yes: bool| if yes { Vector3::new(v.x, v.y, 0.0) } else { v };
+    let a: [Vector3<f64>; 6] = std::array::from_fn(|i| flat(a[i], kind == Kind::PlanarBoth));
+    let b: [Vector3<f64>; 6] =
+        std::array::from_fn(|i| flat(qm * re(&target.b[i]), kind != Kind::General));
     let l2: [f64; 6] = std::array::from_fn(|i| target.l2[i].re);
-    let coeffs = coefficients(&a, &b, &l2);
+    let coeffs = coefficients(kind, &a, &b, &l2);
     let refs: Vec<&[f64]> = coeffs.iter().map(Vec::as_slice).collect();
     let solve = t
         .solve(&refs, &TemplateOptions::default())
@@ -237,4 +372,164 @@ pub(crate) fn on_patch(w: &[C; N], patch: &[C; N]) -> Option<[C; N]> {
         return None;
     }
     Some(w.map(|x| x / s))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Unit;
+
+    fn eval(support: &[[u8; 6]], coeffs: &[f64], x: &[f64; 6]) -> (f64, f64) {
+        let mut sum = 0.0;
+        let mut size = 0.0;
+        for (m, c) in support.iter().zip(coeffs) {
+            let t = c * (0..6).map(|k| x[k].powi(i32::from(m[k]))).product::<f64>();
+            sum += t;
+            size += t.abs();
+        }
+        (sum, size)
+    }
+
+    fn sample() -> ([Vector3<f64>; 6], [Vector3<f64>; 6], [f64; 6], [f64; 6]) {
+        let a: [Vector3<f64>; 6] = std::array::from_fn(|i| {
+            let s = i as f64;
+            if i == 0 {
+                Vector3::zeros()
+            } else {
+                Vector3::new((1.3 * s).sin(), (2.1 * s).cos(), 0.3 * (0.7 * s).sin())
+            }
+        });
+        let b: [Vector3<f64>; 6] = std::array::from_fn(|i| {
+            let s = i as f64;
+            if i == 0 {
+                Vector3::zeros()
+            } else {
+                Vector3::new(
+                    0.5 * (0.9 * s).cos(),
+                    0.5 * (1.7 * s).sin(),
+                    0.2 * (1.1 * s).cos(),
+                )
+            }
+        });
+        // quaternion (1, a, b, c) and translation t
+        let x = [0.3, -0.7, 0.45, 0.2, -0.1, 0.9];
+        let q = nalgebra::Quaternion::new(1.0, x[0], x[1], x[2]);
+        let r = UnitQuaternion::from_quaternion(q)
+            .to_rotation_matrix()
+            .into_inner();
+        let t = Vector3::new(x[3], x[4], x[5]);
+        let l2 = std::array::from_fn(|i| (r * b[i] + t - a[i]).norm_squared());
+        (a, b, l2, x)
+    }
+
+    const KINDS: [Kind; 3] = [Kind::General, Kind::PlanarPlatform, Kind::PlanarBoth];
+
+    #[test]
+    fn a_planted_pose_satisfies_the_six_equations() {
+        for kind in KINDS {
+            let (mut a, mut b, _, x) = sample();
+            flatten(kind, &mut a, &mut b);
+            let (a, b, l2, x) = with_lengths(a, b, x);
+            let d = data(kind);
+            let c = coefficients(kind, &a, &b, &l2);
+            let (f0, s0) = eval(d.support_quadric, &c[0], &x);
+            assert!(f0.abs() <= 1e-14 * s0, "f0 = {f0}");
+            for (i, ci) in c.iter().enumerate().skip(1) {
+                let (f, s) = eval(d.support_cubic, ci, &x);
+                assert!(f.abs() <= 1e-14 * s, "{kind:?}: f{i} = {f} of terms {s}");
+            }
+            // and a pose with other lengths does not
+            let mut l2x = l2;
+            l2x[3] += 0.1;
+            let c = coefficients(kind, &a, &b, &l2x);
+            let (f, s) = eval(d.support_cubic, &c[3], &x);
+            assert!(f.abs() > 1e-3 * s);
+        }
+    }
+
+    fn flatten(kind: Kind, a: &mut [Vector3<f64>; 6], b: &mut [Vector3<f64>; 6]) {
+        for v in b.iter_mut().filter(|_| kind != Kind::General) {
+            v.z = 0.0;
+        }
+        for v in a.iter_mut().filter(|_| kind == Kind::PlanarBoth) {
+            v.z = 0.0;
+        }
+    }
+
+    fn with_lengths(
+        a: [Vector3<f64>; 6],
+        b: [Vector3<f64>; 6],
+        x: [f64; 6],
+    ) -> ([Vector3<f64>; 6], [Vector3<f64>; 6], [f64; 6], [f64; 6]) {
+        let q = nalgebra::Quaternion::new(1.0, x[0], x[1], x[2]);
+        let r = UnitQuaternion::from_quaternion(q)
+            .to_rotation_matrix()
+            .into_inner();
+        let t = Vector3::new(x[3], x[4], x[5]);
+        let l2 = std::array::from_fn(|i| (r * b[i] + t - a[i]).norm_squared());
+        (a, b, l2, x)
+    }
+
+    #[test]
+    fn every_coefficient_lies_on_the_support() {
+        for kind in KINDS {
+            let (mut a, mut b, l2, _) = sample();
+            flatten(kind, &mut a, &mut b);
+            let d = data(kind);
+            for i in 1..6 {
+                let dense = cubic_dense(&a[i], &b[i], l2[0], l2[i]);
+                for (k, v) in dense.iter().enumerate() {
+                    let on = d.support_cubic.iter().any(|m| dense_index(m) == Some(k));
+                    assert!(
+                        on || *v == 0.0,
+                        "{kind:?}: term {k} = {v} is off the support"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_templates_are_square_after_dropping_their_redundant_columns() {
+        for kind in KINDS {
+            let t = template(kind).unwrap();
+            let d = data(kind);
+            let (rows, cols) = t.shape();
+            assert_eq!(rows, d.rows.len());
+            assert_eq!(cols - t.basis_size(), rows);
+            assert_eq!(t.basis_size(), d.basis.len());
+            assert_eq!(t.action(), d.action);
+        }
+    }
+
+    #[test]
+    fn a_planar_platform_gets_a_planar_template_first() {
+        let (a, mut b, l2, _) = sample();
+        let c3 = |v: &Vector3<f64>| [v.x, v.y, v.z].map(|x| C::new(x, 0.0));
+        let params = |b: &[Vector3<f64>; 6]| Params {
+            a: std::array::from_fn(|i| c3(&a[i])),
+            b: std::array::from_fn(|i| c3(&b[i])),
+            l2: l2.map(|x| C::new(x, 0.0)),
+        };
+        let general = attempts(&params(&b));
+        assert!(general.iter().all(|(k, _, _)| *k == Kind::General));
+        // tilt the platform's plane: the planar attempt turns it back onto z = 0
+        let tilt = rotation(2);
+        for v in &mut b {
+            v.z = 0.0;
+            *v = tilt * *v;
+        }
+        let planar = attempts(&params(&b));
+        assert_eq!(planar[0].0, Kind::PlanarPlatform);
+        let q = planar[0].2;
+        for v in &b {
+            assert!((q * v).z.abs() < 1e-12);
+        }
+        assert!(planar.iter().all(|(k, _, _)| *k == Kind::PlanarPlatform));
+        // the pre-rotations of the two general attempts differ
+        let (g0, g1) = (&general[0], &general[1]);
+        assert!(g0.1.angle_to(&g1.1) > 0.5 && g0.2.angle_to(&g1.2) > 0.5);
+        let z = Unit::new_normalize(Vector3::z());
+        assert!((g0.1 * z.into_inner()).z.abs() < 0.99);
+    }
 }

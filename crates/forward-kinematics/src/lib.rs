@@ -114,6 +114,10 @@ mod start_data;
 mod system;
 #[rustfmt::skip]
 mod template_data;
+#[rustfmt::skip]
+mod template_planar_both_data;
+#[rustfmt::skip]
+mod template_planar_data;
 mod track;
 
 pub use error::FkError;

@@ -504,18 +504,21 @@ fn refine(target: &Params, patch: &[C; N], mut w: [C; N]) -> Option<[C; N]> {
 }
 
 /// The 40 roots by the elimination template, as certified simple endpoints; `Err` says why not
-/// (then the homotopy runs). Tries the pre-rotations of [`elimination::ATTEMPTS`] in turn.
+/// (then the homotopy runs). Tries the attempts of [`elimination::attempts`] in turn.
 fn by_elimination(target: &Params, patch: &[C; N]) -> Result<Vec<End>, String> {
-    let mut why = String::new();
-    for attempt in 0..elimination::ATTEMPTS {
-        let candidates = match elimination::candidates(target, attempt) {
+    // every root kept is a certified simple root of the exact equations, whichever attempt
+    // found it: the attempts pool their roots
+    let mut roots: Vec<[C; N]> = Vec::with_capacity(ASSEMBLY_MODES);
+    let mut notes = Vec::new();
+    for (kind, p, q) in elimination::attempts(target) {
+        let candidates = match elimination::candidates(target, kind, p, q) {
             Ok(c) => c,
             Err(e) => {
-                why = e;
+                notes.push(format!("{kind:?} template: {e}"));
                 continue;
             }
         };
-        let mut roots: Vec<[C; N]> = Vec::with_capacity(ASSEMBLY_MODES);
+        let before = roots.len();
         let refined = candidates
             .iter()
             .filter_map(|w| elimination::on_patch(w, patch).and_then(|w| refine(target, patch, w)));
@@ -527,15 +530,25 @@ fn by_elimination(target: &Params, patch: &[C; N]) -> Result<Vec<End>, String> {
                 roots.push(w);
             }
         }
-        if roots.len() == ASSEMBLY_MODES {
-            return Ok(roots.into_iter().map(End::Simple).collect());
+        match roots.len() {
+            ASSEMBLY_MODES => return Ok(roots.into_iter().map(End::Simple).collect()),
+            n if n > ASSEMBLY_MODES => {
+                return Err(format!(
+                    "{n} distinct simple roots, more than the {ASSEMBLY_MODES} a platform can \
+                     have: roots closer than the grouping distance"
+                ));
+            }
+            n => notes.push(format!(
+                "{kind:?} template: {} new distinct simple roots, {n} in all",
+                n - before
+            )),
         }
-        why = format!(
-            "the elimination template gave {} distinct simple roots instead of {ASSEMBLY_MODES}",
-            roots.len()
-        );
     }
-    Err(why)
+    Err(format!(
+        "the elimination certified {} of {ASSEMBLY_MODES} roots ({})",
+        roots.len(),
+        notes.join("; ")
+    ))
 }
 
 /// Paths to re-track: failed ones, every member of a group of simple endpoints that coincide

@@ -3,8 +3,8 @@
 mod common;
 
 use forward_kinematics::{
-    FkError, SolveOptions, SolveTermination, StartSystem, generate_start_system, pose_distance,
-    solve_all,
+    Assembly, FkError, Method, Route, SolveOptions, SolveTermination, StartSystem,
+    generate_start_system, pose_distance, solve_all,
 };
 use nalgebra::{Matrix3, Unit, Vector3};
 use platform_model::{Geometry, Pose, builtin, rodrigues, strategies::arb_geometry};
@@ -32,6 +32,8 @@ proptest! {
         let all = solve_all(&g, &lengths, &SolveOptions::default()).unwrap();
         prop_assert_eq!(all.termination, SolveTermination::Complete);
         prop_assert_eq!(all.count_with_multiplicity(), 40);
+        // a generic platform is solved by the elimination (3000 of 3000 in examples/stress.rs)
+        prop_assert_eq!(all.route, Route::Elimination, "{:?}", all.elimination_note);
         let scale = lengths.iter().fold(0.0f64, |m, l| m.max(*l));
         for s in &all.solutions {
             // rounding level: the equations hold to 1e-13 of the size of their terms …
@@ -59,7 +61,7 @@ proptest! {
 }
 
 #[test]
-fn dietmaier_with_several_seeds_is_certified_every_time() {
+fn dietmaier_by_homotopy_with_several_seeds_is_certified_every_time() {
     let (g, lengths) = common::dietmaier();
     for seed in [2, 3] {
         let all = solve_all(
@@ -67,12 +69,71 @@ fn dietmaier_with_several_seeds_is_certified_every_time() {
             &lengths,
             &SolveOptions {
                 seed,
+                method: Method::Homotopy,
                 ..SolveOptions::default()
             },
         )
         .unwrap();
         assert_eq!(all.termination, SolveTermination::Complete);
+        assert_eq!(all.route, Route::Homotopy);
         assert_eq!(all.real().count(), 40);
+    }
+}
+
+/// Largest distance from a mode of `a` to the nearest mode of `b` (rotation entries and
+/// position over `scale`, complex moduli).
+fn farthest_unmatched(a: &Assembly, b: &Assembly, scale: f64) -> f64 {
+    a.solutions
+        .iter()
+        .map(|s| {
+            b.solutions
+                .iter()
+                .map(|t| {
+                    let dr = (0..9)
+                        .map(|k| (s.rotation[k / 3][k % 3] - t.rotation[k / 3][k % 3]).norm())
+                        .fold(0.0, f64::max);
+                    let dp = (0..3)
+                        .map(|k| (s.position[k] - t.position[k]).norm())
+                        .fold(0.0, f64::max);
+                    dr + dp / scale
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn elimination_and_homotopy_find_the_same_forty_modes() {
+    let (dg, dl) = common::dietmaier();
+    let random = {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (g, pose) = common::random_platform(&mut rng);
+        let g = g.unwrap();
+        let l = g.leg_lengths(&pose);
+        (g, l)
+    };
+    for (g, l) in [(dg, dl), random] {
+        let by = |method| {
+            solve_all(
+                &g,
+                &l,
+                &SolveOptions {
+                    method,
+                    ..SolveOptions::default()
+                },
+            )
+            .unwrap()
+        };
+        let (e, h) = (by(Method::Elimination), by(Method::Homotopy));
+        assert_eq!((e.route, h.route), (Route::Elimination, Route::Homotopy));
+        assert_eq!(e.termination, SolveTermination::Complete);
+        assert_eq!(h.termination, SolveTermination::Complete);
+        assert_eq!(e.solutions.len(), 40);
+        assert_eq!(e.real().count(), h.real().count());
+        let scale = l.iter().fold(0.0f64, |m, x| m.max(*x));
+        assert!(farthest_unmatched(&e, &h, scale) < 1e-9);
+        assert!(farthest_unmatched(&h, &e, scale) < 1e-9);
     }
 }
 
@@ -110,6 +171,8 @@ fn planar_base_and_platform_modes_come_in_mirror_pairs() {
     let all = solve_all(&g, &lengths, &SolveOptions::default()).unwrap();
     assert_eq!(all.termination, SolveTermination::Complete);
     assert_eq!(all.count_with_multiplicity(), 40);
+    // planar, but without symmetry: generic enough for the template (pre-rotated frames)
+    assert_eq!(all.route, Route::Elimination, "{:?}", all.elimination_note);
     let m = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
     let real: Vec<Pose> = all.real().map(|s| s.pose().unwrap()).collect();
     assert!(
@@ -141,6 +204,17 @@ fn symmetric_planar_design_has_modes_at_infinity_and_says_so() {
         .rotated_about(&Vector3::new(20.0, 0.0, 500.0), &axis, 0.15);
     let lengths = g.leg_lengths(&pose);
     let all = solve_all(&g, &lengths, &SolveOptions::default()).unwrap();
+    // the elimination cannot certify fewer than 40 modes: the homotopy ran, and says why
+    assert_eq!(all.route, Route::Homotopy);
+    assert!(all.elimination_note.is_some());
+    let only = SolveOptions {
+        method: Method::Elimination,
+        ..SolveOptions::default()
+    };
+    assert!(matches!(
+        solve_all(&g, &lengths, &only),
+        Err(FkError::EliminationUncertified { .. })
+    ));
     match all.termination {
         SolveTermination::AtInfinity {
             finite,
@@ -207,6 +281,7 @@ fn unreachable_lengths_have_only_complex_modes() {
     )
     .unwrap();
     assert_eq!(all.termination, SolveTermination::Complete);
+    assert_eq!(all.route, Route::Elimination);
     assert_eq!(all.real().count(), 0);
     assert_eq!(all.count_with_multiplicity(), 40);
     for s in &all.solutions {
@@ -315,13 +390,20 @@ fn a_mode_with_large_coordinates_is_certified_simple() {
     }
     let (g, pose) = common::random_platform(&mut rng);
     let g = g.unwrap();
-    let all = solve_all(&g, &g.leg_lengths(&pose), &SolveOptions::default()).unwrap();
-    assert_eq!(all.termination, SolveTermination::Complete);
-    assert_eq!(all.count_with_multiplicity(), 40);
-    assert!(
-        all.solutions
-            .iter()
-            .all(|s| !s.singular && s.multiplicity == 1)
-    );
-    assert!(all.nearest_real(&pose, 150.0).is_some());
+    // the homotopy (where the bug was) and the elimination
+    for method in [Method::Homotopy, Method::Elimination] {
+        let opts = SolveOptions {
+            method,
+            ..SolveOptions::default()
+        };
+        let all = solve_all(&g, &g.leg_lengths(&pose), &opts).unwrap();
+        assert_eq!(all.termination, SolveTermination::Complete);
+        assert_eq!(all.count_with_multiplicity(), 40);
+        assert!(
+            all.solutions
+                .iter()
+                .all(|s| !s.singular && s.multiplicity == 1)
+        );
+        assert!(all.nearest_real(&pose, 150.0).is_some());
+    }
 }

@@ -2,12 +2,18 @@
 
 mod common;
 
-use forward_kinematics::{SolveOptions, SolveTermination, pose_distance, solve_all};
+use forward_kinematics::{Method, Route, SolveOptions, SolveTermination, pose_distance, solve_all};
 
 #[test]
 fn dietmaier_has_forty_real_distinct_modes() {
     let (g, lengths) = common::dietmaier();
-    let all = solve_all(&g, &lengths, &SolveOptions::default()).unwrap();
+    // the elimination alone: no fall-back to the homotopy
+    let opts = SolveOptions {
+        method: Method::Elimination,
+        ..SolveOptions::default()
+    };
+    let all = solve_all(&g, &lengths, &opts).unwrap();
+    assert_eq!(all.route, Route::Elimination);
     assert_eq!(all.termination, SolveTermination::Complete);
     assert_eq!(all.solutions.len(), 40);
     assert_eq!(all.count_with_multiplicity(), 40);
