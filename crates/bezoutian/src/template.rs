@@ -48,7 +48,7 @@ use faer::Mat;
 use std::sync::Mutex;
 
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::solvers::{Solve, SolveLstsq};
+use faer::linalg::solvers::SolveLstsq;
 use faer::sparse::linalg::lu::{NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, Par};
@@ -69,14 +69,6 @@ pub struct TemplateOptions {
     /// Newton to be sure of converging to the root they stand for (a non-generic instance for
     /// which the template does not reduce `R`, e.g. a coefficient that vanishes).
     pub max_elimination_error: f64,
-    /// Eigenvalues closer than `cluster_tol · max(1, |λ|)` form a cluster: their eigenvectors
-    /// are only determined to about (template error) / (gap), and can each be a mixture of the
-    /// cluster's roots. Such vectors are recomputed inside the cluster's invariant subspace with
-    /// a second variable `x_j`: the combinations `V α` whose entries satisfy
-    /// `b_{x_j β} = μ b_β` (for every basis pair `β, x_j β`) in the least-squares sense — a
-    /// `k × k` eigenproblem `(V_βᴴ V_{x_j β}) α = μ (V_βᴴ V_β) α`. Default `1e-3`: with template
-    /// errors near 1e-7, a gap below it leaves fewer than four digits in a vector.
-    pub cluster_tol: f64,
 }
 
 impl Default for TemplateOptions {
@@ -84,7 +76,6 @@ impl Default for TemplateOptions {
         TemplateOptions {
             residual_tol: 1e-9,
             max_elimination_error: 1e-3,
-            cluster_tol: 1e-3,
         }
     }
 }
@@ -137,9 +128,6 @@ pub struct TemplateSolve {
     pub elimination_error: f64,
     /// Whether faer's eigensolver failed its check and the QZ fall-back was used.
     pub used_qz: bool,
-    /// Eigenvectors recomputed because their eigenvalue had a near twin (see
-    /// [`TemplateOptions::cluster_tol`]).
-    pub resolved: usize,
 }
 
 fn template_error(reason: String) -> BezoutianError {
@@ -657,8 +645,6 @@ impl EliminationTemplate {
                 })
                 .collect()
         };
-        let mut pairs = pairs;
-        let resolved = self.resolve_clusters(&a, norm_a, &mut pairs, opts.cluster_tol);
         // faer's kernels can leave the vector unit slowing later scalar code
         crate::pencil::settle_vector_unit();
         let candidates = pairs
@@ -673,7 +659,6 @@ impl EliminationTemplate {
             candidates,
             elimination_error,
             used_qz,
-            resolved,
         })
     }
 
@@ -692,86 +677,6 @@ impl EliminationTemplate {
                 v[xb] / v[b]
             })
             .collect()
-    }
-
-    /// Recomputes the eigenvectors of clusters of nearly equal eigenvalues with a second
-    /// variable (see [`TemplateOptions::cluster_tol`]); returns how many vectors were replaced.
-    fn resolve_clusters(
-        &self,
-        a: &Mat<f64>,
-        norm_a: f64,
-        pairs: &mut [(Complex64, Vec<Complex64>, f64)],
-        tol: f64,
-    ) -> usize {
-        let n = pairs.len();
-        let mut group: Vec<usize> = (0..n).collect();
-        fn find(g: &mut [usize], i: usize) -> usize {
-            let mut r = i;
-            while g[r] != r {
-                r = g[r];
-            }
-            g[i] = r;
-            r
-        }
-        for i in 0..n {
-            for j in 0..i {
-                let (li, lj) = (pairs[i].0, pairs[j].0);
-                if (li - lj).norm() <= tol * li.norm().max(lj.norm()).max(1.0) {
-                    let (ri, rj) = (find(&mut group, i), find(&mut group, j));
-                    group[ri] = rj;
-                }
-            }
-        }
-        // the second variable: the one with most basis pairs
-        let Some(second) = (0..self.nvars)
-            .filter(|&j| j != self.action)
-            .max_by_key(|&j| self.shifts[j].len())
-        else {
-            return 0;
-        };
-        let shifts = &self.shifts[second];
-        let mut replaced = 0;
-        for root in 0..n {
-            let members: Vec<usize> = (0..n).filter(|&i| find(&mut group, i) == root).collect();
-            let k = members.len();
-            if k < 2 || shifts.len() < k {
-                continue;
-            }
-            // G = V_βᴴ V_{xβ}, H = V_βᴴ V_β
-            let g = Mat::<Complex64>::from_fn(k, k, |r, c| {
-                shifts
-                    .iter()
-                    .map(|&(b, xb)| pairs[members[r]].1[b].conj() * pairs[members[c]].1[xb])
-                    .sum()
-            });
-            let h = Mat::<Complex64>::from_fn(k, k, |r, c| {
-                shifts
-                    .iter()
-                    .map(|&(b, _)| pairs[members[r]].1[b].conj() * pairs[members[c]].1[b])
-                    .sum()
-            });
-            let m = h.partial_piv_lu().solve(&g);
-            let Ok(e) = m.eigen() else {
-                continue;
-            };
-            let u = e.U();
-            let new: Vec<Vec<Complex64>> = (0..k)
-                .map(|c| {
-                    (0..pairs[members[0]].1.len())
-                        .map(|i| (0..k).map(|r| pairs[members[r]].1[i] * u[(r, c)]).sum())
-                        .collect()
-                })
-                .collect();
-            for (slot, v) in members.iter().zip(new) {
-                if v.iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
-                    let lam = pairs[*slot].0;
-                    pairs[*slot].2 = action_residual(a, lam, &v, norm_a);
-                    pairs[*slot].1 = v;
-                    replaced += 1;
-                }
-            }
-        }
-        replaced
     }
 
     /// Number of variables.
@@ -892,7 +797,8 @@ fn probe_error(x: &[f64], z: &Mat<f64>) -> f64 {
     if d.is_finite() { d / nx } else { f64::INFINITY }
 }
 
-/// [`action_residual`] of every pair at once: `A (Re V)` and `A (Im V)` as two real products.
+/// Backward errors `‖A v − λ v‖ / (‖A‖_F ‖v‖)` of every pair at once: `A (Re V)` and `A (Im V)`
+/// as two real products.
 fn action_residuals(
     a: &Mat<f64>,
     lams: faer::diag::DiagRef<'_, Complex64>,
@@ -918,57 +824,11 @@ fn action_residuals(
         .collect()
 }
 
-fn action_residual(a: &Mat<f64>, lam: Complex64, v: &[Complex64], norm_a: f64) -> f64 {
-    let n = v.len();
-    let mut r2 = 0.0;
-    for i in 0..n {
-        let mut s = -lam * v[i];
-        for (j, vj) in v.iter().enumerate() {
-            s += a[(i, j)] * vj;
-        }
-        r2 += s.norm_sqr();
-    }
-    let nv = v.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
-    r2.sqrt() / (norm_a.max(f64::MIN_POSITIVE) * nv.max(f64::MIN_POSITIVE))
-}
-
 #[cfg(test)]
 mod tests {
+    use super::tests_support::*;
     use super::*;
     use proptest::prelude::*;
-
-    /// Monomials of total degree ≤ 2 in (x, y): the support of a dense conic.
-    fn conic_support() -> Vec<Vec<u32>> {
-        vec![
-            vec![2, 0],
-            vec![1, 1],
-            vec![0, 2],
-            vec![1, 0],
-            vec![0, 1],
-            vec![0, 0],
-        ]
-    }
-
-    /// Two conics: rows f, x f, y f, g, x g, y g (degree 3, 6 × 10); basis {1, x, y, xy},
-    /// action x, so R = {x², x²y} and E = {y², x³, xy², y³}.
-    fn conics() -> EliminationTemplate {
-        let m = |a, b| vec![a, b];
-        EliminationTemplate::new(
-            2,
-            vec![conic_support(), conic_support()],
-            vec![
-                (0, m(0, 0)),
-                (0, m(1, 0)),
-                (0, m(0, 1)),
-                (1, m(0, 0)),
-                (1, m(1, 0)),
-                (1, m(0, 1)),
-            ],
-            vec![m(0, 0), m(1, 0), m(0, 1), m(1, 1)],
-            0,
-        )
-        .unwrap()
-    }
 
     fn eval(c: &[f64], x: Complex64, y: Complex64) -> Complex64 {
         c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x + c[4] * y + c[5]
@@ -1091,5 +951,42 @@ mod tests {
                 prop_assert!(hit, "planted root ({x0}, {y0}) not found");
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests_support {
+    use super::*;
+
+    /// Monomials of total degree ≤ 2 in (x, y).
+    pub(super) fn conic_support() -> Vec<Vec<u32>> {
+        vec![
+            vec![2, 0],
+            vec![1, 1],
+            vec![0, 2],
+            vec![1, 0],
+            vec![0, 1],
+            vec![0, 0],
+        ]
+    }
+
+    /// Two conics: rows f, x f, y f, g, x g, y g; basis {1, x, y, xy}; action x.
+    pub(super) fn conics() -> EliminationTemplate {
+        let m = |a, b| vec![a, b];
+        EliminationTemplate::new(
+            2,
+            vec![conic_support(), conic_support()],
+            vec![
+                (0, m(0, 0)),
+                (0, m(1, 0)),
+                (0, m(0, 1)),
+                (1, m(0, 0)),
+                (1, m(1, 0)),
+                (1, m(0, 1)),
+            ],
+            vec![m(0, 0), m(1, 0), m(0, 1), m(1, 1)],
+            0,
+        )
+        .expect("a valid template")
     }
 }

@@ -390,7 +390,10 @@ mod tests {
         (sum, size)
     }
 
-    fn sample() -> ([Vector3<f64>; 6], [Vector3<f64>; 6], [f64; 6], [f64; 6]) {
+    /// Base and platform points, squared lengths, and the unknowns `(a, b, c, u, v, w)`.
+    type Sample = ([Vector3<f64>; 6], [Vector3<f64>; 6], [f64; 6], [f64; 6]);
+
+    fn sample() -> Sample {
         let a: [Vector3<f64>; 6] = std::array::from_fn(|i| {
             let s = i as f64;
             if i == 0 {
@@ -456,11 +459,7 @@ mod tests {
         }
     }
 
-    fn with_lengths(
-        a: [Vector3<f64>; 6],
-        b: [Vector3<f64>; 6],
-        x: [f64; 6],
-    ) -> ([Vector3<f64>; 6], [Vector3<f64>; 6], [f64; 6], [f64; 6]) {
+    fn with_lengths(a: [Vector3<f64>; 6], b: [Vector3<f64>; 6], x: [f64; 6]) -> Sample {
         let q = nalgebra::Quaternion::new(1.0, x[0], x[1], x[2]);
         let r = UnitQuaternion::from_quaternion(q)
             .to_rotation_matrix()

@@ -24,7 +24,25 @@
 //! spurious component `q = 0, h·h = 0` at infinity, which is why a total-degree count (2⁷ = 128)
 //! is far too high.
 //!
-//! **How all 40 are found: parameter homotopy, certified.** A generic *complex* platform with all
+//! **How all 40 are found: an elimination template first.** In the same frames, with the
+//! rotation as the quaternion `(1, a, b, c)` and `t` the position of b₁, leg 1 is
+//! `|t|² = ℓ₁²` and legs 2..6 (times `N = 1 + a² + b² + c²`, with `|t|²` replaced by `ℓ₁²`)
+//! are cubics, linear in `t`: six equations in six unknowns with exactly 40 affine roots. A
+//! `bezoutian::EliminationTemplate` — 485 products `m·fᵢ` of the equations, found once over a
+//! prime field (`research/template.py`) — reduces them by one sparse LU to a 50×50 action
+//! matrix for the multiplication by `a`, whose eigenvectors hold the 40 roots (10 eigenpairs
+//! are spurious). Planar platforms and planar base-and-platform designs make that elimination
+//! singular; they get templates of their own (477 and 423 rows). Frames are pre-rotated by fixed
+//! rotations so that no coefficient vanishes by design. Each eigenpair is refined by Newton on
+//! the Study system (`src/elimination.rs`).
+//!
+//! **Certificate.** A parameter family has at most as many isolated roots as its generic member
+//! (40), so 40 pairwise-distinct nonsingular roots of the exact equations are all of them: the
+//! result is then `Complete`. Anything less — a special platform (the symmetric planar nominal
+//! design, whose 12 modes at infinity no affine chart sees), lengths at a singularity — falls back
+//! to the homotopy, which says what it found ([`SolveOptions::method`] selects one route).
+//!
+//! **The fall-back: parameter homotopy, certified.** A generic *complex* platform with all
 //! 40 roots is stored ([`StartSystem::stored`]; made once by monodromy,
 //! [`generate_start_system`]: from one planted root, loops through random complex parameters
 //! permute the roots until 40 are known). For a real platform, each stored root is continued
@@ -39,20 +57,9 @@
 //! solution set is not finite (an isolated root of multiplicity m ends exactly m paths): refused
 //! with [`FkError::NotIsolated`]. Real modes are polished once more by real Newton on the pose.
 //!
-//! **Why not a pure elimination (resultant / pencil).** The issue asked for one. Those tried for
-//! this crate, with the exact sizes measured (`research/*.py`, `docs/forward-kinematics.md`):
-//! the Macaulay matrix of the Study system needs degree ≥ 7 (3 432 columns) before the quotient
-//! of dimension 40 shows in its null space (`research/mac.py`: null-space ranks
-//! 1, 8, 29, 38, 41 by degree at degree 6); a bigraded template (q-degree 3, h-degree 2) is
-//! 2 100 × 2 220; hiding one quaternion coordinate leaves null spaces of dimension 37–255
-//! (solutions at infinity, `research/hid.py`); eliminating the translation to one scalar λ
-//! (`(u, p) = affine(R) + λ n`, four unknowns) gives a system with 81 = 40 + 41 roots whose
-//! Macaulay null space is not yet shift-invariant at degree 10 (`research/lam*.py`). The
-//! published eliminations that do work are special derivations: Husty (1996) degree 40 after
-//! removing factors, Lee & Shim (2003) a 15×15 dialytic matrix, Martyushev (2025) an
-//! elimination template of 293 × 362 reduced to a 69×69 pencil with 29 spurious eigenvalues.
-//! None was reproduced here; the homotopy delivers the same 40 roots with a certificate, and the
-//! tests check that certificate (residual, distinctness, count, planted pose).
+//! **Speed** (docs/forward-kinematics.md §8): all 40 modes of Dietmaier's platform take about
+//! 4 ms by elimination (the sparse LU half of it, the 50×50 eigenproblem a third) and 11 ms by
+//! homotopy. Eliminations tried before this template and the sizes they needed are in §3 there.
 //!
 //! **Tracking FK** ([`track`]): Newton on the pose from a nearby one (a controller's previous
 //! pose), with a report (iterations, residual, conditioning) and typed errors when it does not
@@ -84,10 +91,15 @@
 //!   platforms*, MMT 31 (1996): Study parameters, the equations linear in the dual part.
 //! - P. Dietmaier, *The Stewart–Gough platform of general geometry can have 40 real postures*,
 //!   ARK 1998: the test platform.
+//! - E. Martyushev, *Forward kinematics of a general Stewart–Gough platform by elimination
+//!   templates*, Mechanism and Machine Theory (2025): that an elimination template of a few hundred rows exists for this
+//!   problem (his: 293 × 362, a 69×69 action matrix) and the quaternion-and-translation
+//!   unknowns; our templates were found independently (`research/template.py`).
+//! - M. Byröd, K. Josephson, K. Åström, *Fast and stable polynomial equation solving and its
+//!   application to computer vision*, IJCV 84 (2009): the action-matrix template with a basis
+//!   chosen from the permissible monomials.
 //! - T.-Y. Lee, J.-K. Shim, *Improved dialytic elimination algorithm for the forward kinematics
-//!   of the general Stewart–Gough platform*, MMT 38 (2003); E. Martyushev, *Forward kinematics of
-//!   a general Stewart–Gough platform by elimination templates*, MMT 215 (2025): the eliminations
-//!   compared with above.
+//!   of the general Stewart–Gough platform*, MMT 38 (2003): a 15×15 dialytic route, not tried.
 //! - A. J. Sommese, C. W. Wampler, *The Numerical Solution of Systems of Polynomials* (2005):
 //!   parameter homotopy and monodromy.
 //!
@@ -95,12 +107,13 @@
 //!
 //! - `platform-model`: [`Geometry`](platform_model::Geometry) and
 //!   [`Pose`](platform_model::Pose).
+//! - `bezoutian`: the elimination template (sparse LU, checked eigenpairs).
 //! - `nalgebra`: 3×3 and 6×6 linear algebra of the pose Newton.
 //! - `num-complex`: complex roots.
 //! - `thiserror`: the typed [`FkError`].
 //!
-//! The 8×8 complex solves of the tracker are a hand-written partially pivoted elimination on
-//! stack arrays (no allocation in the inner loop); `bezoutian` is not used (see above).
+//! The 8×8 complex solves of the tracker and of the refinement are a hand-written partially
+//! pivoted elimination on stack arrays (no allocation in the inner loop).
 #![deny(missing_docs)]
 
 mod elimination;
