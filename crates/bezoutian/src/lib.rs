@@ -41,6 +41,14 @@
 //! no finite list of roots; this is reported as
 //! [`BezoutianError::IdenticallyVanishingResultant`], never as made-up roots.
 //!
+//! **Elimination templates: the action matrix.** For a *family* of systems solved again and
+//! again (the forward kinematics of a hexapod), an [`EliminationTemplate`] fixes once which
+//! products `m·f_i` to stack, a monomial basis `B` and an action variable `x_k`; each instance
+//! then costs one sparse LU of the products (eliminated and reducible columns) and one
+//! `|B|×|B|` eigenproblem: `A b(p) = x_k(p) b(p)` at every root `p`, because every row of the
+//! template vanishes there (module `template`). Eigenpairs beyond the roots are spurious and
+//! left for the caller to remove by substitution.
+//!
 //! ## Example
 //!
 //! ```
@@ -62,7 +70,8 @@
 //!
 //! - `faer`: eigenvalues of companion matrices, QZ (with eigenvectors) for the pencils,
 //!   SVD for eigenvector repair, column-pivoted QR for the numerical rank in
-//!   [`dixon_resultant_numeric`].
+//!   [`dixon_resultant_numeric`], the supernodal sparse LU and the eigensolver of
+//!   [`EliminationTemplate`] (feature `sparse-linalg`).
 //! - `num-complex`: complex roots and coordinates (`Complex64`, also faer's complex type).
 //! - `num-rational`, `num-bigint`: exact `BigRational` coefficients (exact resultants,
 //!   exact parsing of decimals).

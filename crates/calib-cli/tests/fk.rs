@@ -21,6 +21,20 @@ fn assert_fails(o: &Output, code: i32) -> String {
     err
 }
 
+/// `fk --all` on a built-in robot with the lengths of the `--all` tests, plus `extra` flags.
+fn fk_all(robot: &str, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "fk",
+        "--robot",
+        robot,
+        "--lengths",
+        "600,610,605,607,603,601",
+        "--all",
+    ];
+    args.extend_from_slice(extra);
+    gough_calib(&args)
+}
+
 fn json(o: &Output) -> serde_json::Value {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_str(&stdout(o)).expect("valid JSON")
@@ -177,6 +191,7 @@ fn fk_all_lists_dietmaiers_forty_real_modes() {
     ]));
     let sols = v["solutions"].as_array().unwrap();
     assert_eq!(sols.len(), 40);
+    assert_eq!(v["method"], "elimination");
     assert!(
         sols.iter()
             .all(|s| s["real"] == true && s["residual_mm"].as_f64().unwrap() <= 1e-9)
@@ -197,15 +212,7 @@ fn fk_all_lists_dietmaiers_forty_real_modes() {
 
 #[test]
 fn fk_all_writes_complex_modes_as_re_im() {
-    let v = json(&gough_calib(&[
-        "fk",
-        "--robot",
-        "builtin:nategh-agheli-2009-measured",
-        "--lengths",
-        "600,610,605,607,603,601",
-        "--all",
-        "--json",
-    ]));
+    let v = json(&fk_all("builtin:nategh-agheli-2009-measured", &["--json"]));
     let sols = v["solutions"].as_array().unwrap();
     assert_eq!(
         sols.iter()
@@ -340,5 +347,25 @@ fn absurd_lengths_are_refused_and_impossible_ones_say_so() {
     assert!(
         err.contains("warning: leg 1 760 mm outside the stroke 450..750 mm"),
         "{err}"
+    );
+}
+
+#[test]
+fn fk_all_says_when_the_homotopy_had_to_run() {
+    // the nominal design is planar and 3-fold symmetric: 12 of its 40 modes are at infinity, the
+    // elimination cannot certify 40, and the homotopy lists the 28 finite ones
+    let v = json(&fk_all("builtin:nategh-agheli-2009", &["--json"]));
+    assert_eq!(v["method"], "homotopy");
+    let count: u64 = v["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["multiplicity"].as_u64().unwrap())
+        .sum();
+    assert_eq!(count, 28);
+    let text = stdout(&fk_all("builtin:nategh-agheli-2009-measured", &[]));
+    assert!(
+        text.contains("all 40 certified") && text.contains("by elimination"),
+        "{text}"
     );
 }

@@ -3,7 +3,8 @@
 #   bash crates/forward-kinematics/peers/run_peers.sh [TIMEOUT_SECONDS]
 # Needs Singular (`apt-get install -y singular`) and, for the homotopy peers,
 # `pip install pycontinuum==0.1.1` and `pip install bertini==2.0.0` (the versions of the doc's table);
-# a missing tool is reported and skipped. Not part of CI.
+# a missing tool is reported and skipped. SKIP_PYCONTINUUM=1 skips pycontinuum (it did not finish
+# in 1 800 s). Not part of CI.
 set -u
 here="$(cd "$(dirname "$0")" && pwd)"
 limit="${1:-900}"
@@ -22,7 +23,9 @@ else
   echo "Singular not installed: skipped"
 fi
 echo "== homotopy peer (pycontinuum, total-degree homotopy), timeout ${limit}s"
-if python3 -c "import pycontinuum" 2>/dev/null; then
+if [ "${SKIP_PYCONTINUUM:-0}" = 1 ]; then
+  echo "skipped (SKIP_PYCONTINUUM=1)"
+elif python3 -c "import pycontinuum" 2>/dev/null; then
   timeout "$limit" python3 "$here/homotopy_peer.py"
   echo "exit status $?"
 else
@@ -35,4 +38,5 @@ if python3 -c "import bertini" 2>/dev/null; then
 else
   echo "bertini not installed: skipped"
 fi
-echo "== ours: cargo bench -p forward-kinematics --bench fk"
+echo "== ours: cargo bench -p forward-kinematics --bench fk -- \"all 40 modes, Dietmaier\""
+(cd "$here/../../.." && cargo bench -q -p forward-kinematics --bench fk -- "all 40 modes, Dietmaier" 2>&1 | grep -E "^all|time:")
