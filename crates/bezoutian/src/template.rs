@@ -34,12 +34,19 @@
 //!
 //! ## Numerics
 //!
-//! The rows are normalised to unit 2-norm; `[M_E | M_R]` is factored by partial-pivoting LU
-//! when it is square, by Householder QR when it has more rows (least squares on a consistent
-//! system: exact at the roots). The pivot ratio `min |u_ii| / max |u_ii|` is reported as a
-//! conditioning figure. Each eigenpair of `A` is checked by its backward error
-//! `‖A v − λ v‖ / (‖A‖_F ‖v‖)`; when faer's eigensolver misses [`TemplateOptions::residual_tol`]
-//! the checked QZ of [`crate::generalized_eigen_checked`] on `(A, I)` is used instead.
+//! The rows are normalised to unit 2-norm. A square `[M_E | M_R]` (after
+//! [`EliminationTemplate::with_redundant`]) is factored by faer's supernodal sparse LU with
+//! partial pivoting (the symbolic analysis — a fill-reducing column order — once per template,
+//! the numeric workspaces pooled across solves); a template with more rows than columns by dense
+//! Householder QR (least squares on a system consistent at the roots). A probe measures the
+//! digits lost: `z` solves `M z = M x` for a fixed `x`, and `‖z − x‖ / ‖x‖ ≈ κ ε`
+//! ([`TemplateSolve::elimination_error`], refused above [`TemplateOptions::max_elimination_error`]).
+//! The action matrix is balanced (Parlett–Reinsch) before faer's eigensolver; each eigenpair is
+//! checked by its backward error `‖A v − λ v‖ / (‖A‖_F ‖v‖)`, and when one misses
+//! [`TemplateOptions::residual_tol`] the checked QZ of [`crate::generalized_eigen_checked`] on
+//! `(A, I)` is used instead. A root's coordinates are read as `v[x_j β] / v[β]` over the basis
+//! pair with the largest `|v[β]|`: a root far from the origin has an eigenvector dominated by
+//! its high-degree entries, and `v[x_j] / v[1]` would lose its digits.
 
 use std::collections::HashMap;
 use std::sync::OnceLock;
@@ -109,7 +116,7 @@ pub struct EliminationTemplate {
 /// One eigenpair of the action matrix read as a point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TemplateRoot {
-    /// `x_j = b_{x_j} / b_1`, j = 1..n.
+    /// `x_j = v[x_j β] / v[β]`, j = 1..n, over the basis pair of largest `|v[β]|`.
     pub point: Vec<Complex64>,
     /// The eigenvalue (the value of the action variable; equals `point[action]` at a root).
     pub eigenvalue: Complex64,

@@ -18,20 +18,32 @@
 //! translation). For generic data this affine system has exactly 40 roots (an exact Gröbner
 //! basis over 𝔽₃₀₀₁₁ of a random instance: `vdim` 40, Singular; `research/template.py`).
 //!
-//! ## Template
+//! ## Templates
 //!
-//! `src/template_data.rs` lists the products `m·fᵢ` of the template, its basis (45 monomials,
-//! `1` and the six unknowns among them) and the action variable `u`. It was found once,
-//! offline, over the prime field 𝔽₃₀₀₁₁ (`research/template.py`): all products of bidegree
-//! ≤ (4, 4) in (rotation, translation) reduce `u·B \ B`; then every product whose removal keeps
-//! that property was removed. The 45 eigenpairs of the action matrix contain the 40 roots
-//! (see `bezoutian::EliminationTemplate`); the 5 others satisfy no equation.
+//! `src/template*_data.rs` list the products `m·fᵢ` of each template, its basis (`1` and the six
+//! unknowns among them) and the action variable `a`. They were found once, over the prime field
+//! 𝔽₃₀₀₁₁, by `research/template.py`: all products of bidegree ≤ (4, 3) in (rotation,
+//! translation); the basis by the fixpoint of Byröd et al. (permissible monomials whose
+//! `a`-multiple is not reduced are removed); then every product whose removal keeps `a·B \ B`
+//! reduced was removed, and the eliminated columns that are combinations of the others dropped.
+//!
+//! | template | for | rows | basis (spurious eigenpairs) |
+//! |---|---|---|---|
+//! | general | a platform that is not planar | 485 | 50 (10) |
+//! | planar platform | `bᵢ` coplanar, base not | 477 | 53 (13) |
+//! | planar base and platform | both coplanar | 423 | 53 (13) |
+//!
+//! Coplanar platform points make the general template's elimination singular, and coplanar base
+//! points then make the planar-platform one singular; a planar base alone is generic enough for
+//! the general template. The rotations of a planar attempt turn the planes onto z = 0; the data
+//! are flattened there exactly (a platform counts as planar within [`FLAT`]), and the refinement
+//! on the exact equations removes the flattening.
 //!
 //! ## Certificate
 //!
 //! Each eigenpair is turned into Study parameters and refined by Newton on the Study system of
-//! `system.rs` (the same equations, the same tolerances and the same classification as the
-//! endpoints of the homotopy). A parameter family has at most as many isolated roots as a
+//! `system.rs` (the same equations and rounding floor as the endpoints of the homotopy;
+//! `solve.rs`). A parameter family has at most as many isolated roots as a
 //! generic member (40), so 40 pairwise-distinct nonsingular roots are all of them. Anything
 //! else — a singular elimination, fewer than 40 distinct simple roots (a special platform,
 //! lengths at a singularity, roots at infinity) — is not certified here and the caller runs the
