@@ -58,8 +58,8 @@
 //! with [`FkError::NotIsolated`]. Real modes are polished once more by real Newton on the pose.
 //!
 //! **Speed** (docs/forward-kinematics.md §8): all 40 modes of Dietmaier's platform take about
-//! 4 ms by elimination (the sparse LU half of it, the 50×50 eigenproblem a third) and 11 ms by
-//! homotopy. Eliminations tried before this template and the sizes they needed are in §3 there.
+//! 3.7 ms by elimination (the sparse LU and its solve about 40 %, the 50×50 eigenproblem a
+//! quarter) and 9.9 ms by homotopy. Eliminations tried before this template and the sizes they needed are in §3 there.
 //!
 //! **Tracking FK** ([`track`]): Newton on the pose from a nearby one (a controller's previous
 //! pose), with a report (iterations, residual, conditioning) and typed errors when it does not
