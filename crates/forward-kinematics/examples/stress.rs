@@ -1,11 +1,13 @@
 //! Certification rate of `solve_all` on random platforms with a planted pose.
 //!
 //! ```text
-//! cargo run --release -p forward-kinematics --example stress -- [N] [SEED] [auto|elimination|homotopy] [general|planar-base|planar-platform|planar]
+//! cargo run --release -p forward-kinematics --example stress -- [N] [SEED] [auto|elimination|homotopy] [general|planar-base|planar-platform|planar|nearly-planar]
 //! ```
 //!
 //! The last argument flattens the base joints, the platform joints or both onto their planes
-//! (z = 0): the common designs, special for the elimination (see `src/elimination.rs`).
+//! (z = 0): the common designs, special for the elimination (see `src/elimination.rs`);
+//! `nearly-planar` scales both joints' heights (±30 mm) by 0.003, a platform within 0.1 mm of
+//! planar (about 6e-4 of its size), solved by the planar template and refined.
 //!
 //! Random 6-6 platforms (base joints on a 300 mm circle, platform joints on a 150 mm circle,
 //! angles, radii and heights jittered), a random pose near 500 mm height tilted up to 25°.
@@ -36,12 +38,16 @@ fn main() {
         method,
         ..SolveOptions::default()
     };
+    // factors on the joints' heights (base, platform): 0 flattens them onto their planes
     let (flat_base, flat_platform) = match std::env::args().nth(4).as_deref() {
-        None | Some("general") => (false, false),
-        Some("planar-base") => (true, false),
-        Some("planar-platform") => (false, true),
-        Some("planar") => (true, true),
-        Some(s) => panic!("shape {s}: general, planar-base, planar-platform or planar"),
+        None | Some("general") => (1.0, 1.0),
+        Some("planar-base") => (0.0, 1.0),
+        Some("planar-platform") => (1.0, 0.0),
+        Some("planar") => (0.0, 0.0),
+        Some("nearly-planar") => (0.003, 0.003),
+        Some(s) => {
+            panic!("shape {s}: general, planar-base, planar-platform, planar or nearly-planar")
+        }
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut by_elimination, mut notes) = (0, Vec::new());
@@ -55,9 +61,7 @@ fn main() {
         let Ok(g) = g else {
             continue;
         };
-        let flat = |p: &nalgebra::Vector3<f64>, yes: bool| {
-            nalgebra::Vector3::new(p.x, p.y, if yes { 0.0 } else { p.z })
-        };
+        let flat = |p: &nalgebra::Vector3<f64>, f: f64| nalgebra::Vector3::new(p.x, p.y, f * p.z);
         let Ok(g) = platform_model::Geometry::new(
             "random",
             std::array::from_fn(|i| flat(&g.base()[i], flat_base)),

@@ -83,64 +83,52 @@ struct Data {
     action: usize,
 }
 
+/// The data of one of the generated modules.
+macro_rules! data_of {
+    ($m:ident) => {
+        Data {
+            support_quadric: &$m::SUPPORT_QUADRIC,
+            support_cubic: &$m::SUPPORT_CUBIC,
+            rows: &$m::ROWS,
+            basis: &$m::BASIS,
+            redundant: &$m::REDUNDANT,
+            action: $m::ACTION,
+        }
+    };
+}
+
 fn data(kind: Kind) -> Data {
     match kind {
-        Kind::General => Data {
-            support_quadric: &general::SUPPORT_QUADRIC,
-            support_cubic: &general::SUPPORT_CUBIC,
-            rows: &general::ROWS,
-            basis: &general::BASIS,
-            redundant: &general::REDUNDANT,
-            action: general::ACTION,
-        },
-        Kind::PlanarPlatform => Data {
-            support_quadric: &planar::SUPPORT_QUADRIC,
-            support_cubic: &planar::SUPPORT_CUBIC,
-            rows: &planar::ROWS,
-            basis: &planar::BASIS,
-            redundant: &planar::REDUNDANT,
-            action: planar::ACTION,
-        },
-        Kind::PlanarBoth => Data {
-            support_quadric: &both::SUPPORT_QUADRIC,
-            support_cubic: &both::SUPPORT_CUBIC,
-            rows: &both::ROWS,
-            basis: &both::BASIS,
-            redundant: &both::REDUNDANT,
-            action: both::ACTION,
-        },
+        Kind::General => data_of!(general),
+        Kind::PlanarPlatform => data_of!(planar),
+        Kind::PlanarBoth => data_of!(both),
     }
 }
 
 /// The template of `kind`, built once from its data.
 pub(crate) fn template(kind: Kind) -> Result<&'static EliminationTemplate, String> {
-    static GENERAL: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
-    static PLANAR: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
-    static BOTH: OnceLock<Result<EliminationTemplate, String>> = OnceLock::new();
-    let cell = match kind {
-        Kind::General => &GENERAL,
-        Kind::PlanarPlatform => &PLANAR,
-        Kind::PlanarBoth => &BOTH,
-    };
-    cell.get_or_init(|| {
-        let d = data(kind);
-        let ex = |m: &[u8; 6]| m.iter().map(|&e| u32::from(e)).collect::<Vec<u32>>();
-        let cubic: Vec<Vec<u32>> = d.support_cubic.iter().map(ex).collect();
-        let mut supports = vec![d.support_quadric.iter().map(ex).collect::<Vec<_>>()];
-        supports.extend(std::iter::repeat_n(cubic, 5));
-        let rows = d
-            .rows
-            .iter()
-            .map(|(i, m)| (usize::from(*i), ex(m)))
-            .collect();
-        let basis = d.basis.iter().map(ex).collect();
-        let redundant: Vec<Vec<u32>> = d.redundant.iter().map(ex).collect();
-        EliminationTemplate::new(6, supports, rows, basis, d.action)
-            .and_then(|t| t.with_redundant(&redundant))
-            .map_err(|e| e.to_string())
-    })
-    .as_ref()
-    .map_err(Clone::clone)
+    static TEMPLATES: [OnceLock<Result<EliminationTemplate, String>>; 3] =
+        [const { OnceLock::new() }; 3];
+    TEMPLATES[kind as usize]
+        .get_or_init(|| {
+            let d = data(kind);
+            let ex = |m: &[u8; 6]| m.iter().map(|&e| u32::from(e)).collect::<Vec<u32>>();
+            let cubic: Vec<Vec<u32>> = d.support_cubic.iter().map(ex).collect();
+            let mut supports = vec![d.support_quadric.iter().map(ex).collect::<Vec<_>>()];
+            supports.extend(std::iter::repeat_n(cubic, 5));
+            let rows = d
+                .rows
+                .iter()
+                .map(|(i, m)| (usize::from(*i), ex(m)))
+                .collect();
+            let basis = d.basis.iter().map(ex).collect();
+            let redundant: Vec<Vec<u32>> = d.redundant.iter().map(ex).collect();
+            EliminationTemplate::new(6, supports, rows, basis, d.action)
+                .and_then(|t| t.with_redundant(&redundant))
+                .map_err(|e| e.to_string())
+        })
+        .as_ref()
+        .map_err(Clone::clone)
 }
 
 /// Fixed pre-rotations: arbitrary, far from any axis, so that a design's symmetry planes and
@@ -160,13 +148,13 @@ fn rotation(k: usize) -> UnitQuaternion<f64> {
 
 /// A platform is treated as planar when the smallest singular value of its points (relative to
 /// b₁) is below this fraction of the largest: the planar template then solves the flattened
-/// platform and Newton on the exact equations removes the flattening (an offset of 1e-3 of the
-/// platform size moves the roots by about as much, well inside Newton's basin).
+/// platform and Newton on the exact equations removes the flattening (measured: platforms 0.1 mm
+/// off-plane, `examples/stress.rs … nearly-planar`).
 pub(crate) const FLAT: f64 = 1e-3;
 
-/// The plane (through the origin) nearest to five points: its normal, and whether the points
-/// are within [`FLAT`] of it (smallest singular value over the largest).
-fn flatness(points: &[[C; 3]; 6]) -> (Vector3<f64>, bool) {
+/// The plane (through the origin) nearest to five points: its normal, and how far the points
+/// are from it (smallest singular value over the largest).
+fn flatness(points: &[[C; 3]; 6]) -> (Vector3<f64>, f64) {
     let m = nalgebra::Matrix3x5::from_fn(|k, i| points[i + 1][k].re);
     let svd = m.svd(true, false);
     let (mut lo, mut hi, mut normal) = (f64::INFINITY, 0.0f64, Vector3::z());
@@ -180,8 +168,12 @@ fn flatness(points: &[[C; 3]; 6]) -> (Vector3<f64>, bool) {
             }
         }
     }
-    (normal, lo <= FLAT * hi)
+    (normal, if hi > 0.0 { lo / hi } else { 0.0 })
 }
+
+/// Below this flatness a plane is planar to rounding: the general template is singular there
+/// and is not tried.
+const EXACTLY_FLAT: f64 = 1e-12;
 
 /// A rotation taking the plane of normal `n` onto z = 0, then a fixed turn about z.
 fn onto_plane(n: &Vector3<f64>, turn: f64) -> UnitQuaternion<f64> {
@@ -194,12 +186,20 @@ fn onto_plane(n: &Vector3<f64>, turn: f64) -> UnitQuaternion<f64> {
 /// The attempts for a platform: (template, base pre-rotation, platform pre-rotation). A planar
 /// attempt's rotations first turn the planes onto z = 0.
 pub(crate) fn attempts(target: &Params) -> Vec<(Kind, UnitQuaternion<f64>, UnitQuaternion<f64>)> {
-    let (na, base_flat) = flatness(&target.a);
-    let (nb, platform_flat) = flatness(&target.b);
-    // two attempts of the template that fits, with other rotations: the second finds the roots
-    // the first lost to an ill-conditioned eigenvector (the attempts pool their roots). The
-    // general template is singular for a planar platform, so it is not tried there.
-    if platform_flat && base_flat {
+    let (na, fa) = flatness(&target.a);
+    let (nb, fb) = flatness(&target.b);
+    let general = [
+        (Kind::General, rotation(0), rotation(1)),
+        (Kind::General, rotation(2), rotation(3)),
+    ];
+    // two attempts of the template that fits, with other rotations: the second finds roots the
+    // first lost to an ill-conditioned eigenvector (the attempts pool their roots). For a
+    // platform planar only to within FLAT, the flattened problem's roots are off by about that
+    // much and Newton occasionally loses one; the general template (ill-conditioned there, but
+    // not singular) follows. For an exactly planar platform it is singular and not tried.
+    let mut v = if fb > FLAT {
+        return general.to_vec();
+    } else if fa <= FLAT {
         vec![
             (
                 Kind::PlanarBoth,
@@ -212,17 +212,16 @@ pub(crate) fn attempts(target: &Params) -> Vec<(Kind, UnitQuaternion<f64>, UnitQ
                 onto_plane(&nb, 2.64),
             ),
         ]
-    } else if platform_flat {
+    } else {
         vec![
             (Kind::PlanarPlatform, rotation(0), onto_plane(&nb, 0.83)),
             (Kind::PlanarPlatform, rotation(2), onto_plane(&nb, 2.64)),
         ]
-    } else {
-        vec![
-            (Kind::General, rotation(0), rotation(1)),
-            (Kind::General, rotation(2), rotation(3)),
-        ]
+    };
+    if fb > EXACTLY_FLAT {
+        v.extend(general);
     }
+    v
 }
 
 /// Index of the q-monomial `a^i b^j c^k` (total degree ≤ 2) in `1, a, b, c, a², ab, ac, b², bc, c²`.
