@@ -842,6 +842,54 @@ mod tests {
     }
 
     #[test]
+    fn a_template_with_more_rows_than_columns_solves_by_least_squares() {
+        // the conic template with its first row twice: 7 × 6, the dense QR route
+        let m = |a, b| vec![a, b];
+        let mut rows = vec![(0, m(0, 0))];
+        for i in 0..2 {
+            rows.extend([(i, m(0, 0)), (i, m(1, 0)), (i, m(0, 1))]);
+        }
+        let tall = EliminationTemplate::new(
+            2,
+            vec![conic_support(), conic_support()],
+            rows,
+            vec![m(0, 0), m(1, 0), m(0, 1), m(1, 1)],
+            0,
+        )
+        .unwrap();
+        assert_eq!(tall.shape(), (7, 10));
+        // two conics through (1, 2) and (−0.5, 0.3), generic otherwise
+        let through = |c: [f64; 4]| -> Vec<f64> {
+            let part = |x: f64, y: f64| c[0] * x * x + c[1] * x * y + c[2] * y * y + c[3] * x;
+            let c4 = -(part(1.0, 2.0) - part(-0.5, 0.3)) / (2.0 - 0.3);
+            let c5 = -part(1.0, 2.0) - c4 * 2.0;
+            vec![c[0], c[1], c[2], c[3], c4, c5]
+        };
+        let f = through([1.0, 0.3, -0.4, 0.2]);
+        let g = through([-0.6, 0.9, 0.5, -0.8]);
+        let s = tall.solve(&[&f, &g], &TemplateOptions::default()).unwrap();
+        let square = conics()
+            .solve(&[&f, &g], &TemplateOptions::default())
+            .unwrap();
+        assert!(s.elimination_error < 1e-10, "{}", s.elimination_error);
+        for (x, y) in [(1.0, 2.0), (-0.5, 0.3)] {
+            let hit = s
+                .candidates
+                .iter()
+                .any(|c| (c.point[0] - x).norm() + (c.point[1] - y).norm() < 1e-10);
+            assert!(hit, "({x}, {y}) not found");
+        }
+        // the same four candidates as the square template's
+        for c in &square.candidates {
+            assert!(
+                s.candidates
+                    .iter()
+                    .any(|d| (c.point[0] - d.point[0]).norm() < 1e-9)
+            );
+        }
+    }
+
+    #[test]
     fn shape_of_the_conic_template() {
         let t = conics();
         assert_eq!(t.shape(), (6, 10));
