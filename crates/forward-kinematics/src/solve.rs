@@ -146,9 +146,9 @@ pub struct Assembly {
     pub solutions: Vec<Solution>,
     /// Certified complete or not.
     pub termination: SolveTermination,
-    /// Paths tracked, detours included.
+    /// Homotopy paths tracked, detours included (0 when the elimination certified the modes).
     pub paths: usize,
-    /// Rounds of re-tracking used.
+    /// Rounds of re-tracking used (0 by elimination).
     pub rounds: usize,
     /// Which method produced the modes.
     pub route: Route,
