@@ -31,25 +31,15 @@ fn arb_rigid() -> impl Strategy<Value = Pose> {
         })
 }
 
-fn compose(a: &Pose, b: &Pose) -> Pose {
-    Pose::new(
-        a.rotation * b.rotation,
-        a.rotation * b.position + a.position,
-    )
-}
-
-fn inverse(a: &Pose) -> Pose {
-    let rt = a.rotation.transpose();
-    Pose::new(rt, -(rt * a.position))
-}
-
 /// The same robot described in other base and platform frames: `new = frame(old)`.
 fn reframed(g: &Geometry, base_frame: &Pose, platform_frame: &Pose) -> Geometry {
     Geometry::new(
         "reframed",
         std::array::from_fn(|i| base_frame.apply(&g.base()[i])),
         std::array::from_fn(|i| platform_frame.apply(&g.platform()[i])),
-        compose(&compose(base_frame, g.home()), &inverse(platform_frame)),
+        base_frame
+            .compose(g.home())
+            .compose(&platform_frame.inverse()),
     )
     .expect("a rigid change of frames keeps a geometry valid")
 }

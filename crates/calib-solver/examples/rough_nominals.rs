@@ -26,10 +26,10 @@ fn aligned_error(a: &HomeGeometry, b: &HomeGeometry, with_a1: bool) -> f64 {
         p.push(a.platform[j]);
         q.push(b.platform[j]);
     }
-    let (r, t) = calib_solver::frames::kabsch(&p, &q).unwrap();
+    let fit = platform_model::kabsch(&p, &q).unwrap();
     p.iter()
         .zip(&q)
-        .map(|(x, y): (&Vector3<f64>, &Vector3<f64>)| (r * x + t - y).norm())
+        .map(|(x, y): (&Vector3<f64>, &Vector3<f64>)| (fit.apply(x) - y).norm())
         .fold(0.0, f64::max)
 }
 

@@ -1,52 +1,8 @@
-//! Rigid alignment (Kabsch / Procrustes) and the transfer of a home-frame result to the user's
-//! base and platform frames.
+//! Frame-invariant comparison of robots (after the Kabsch alignment of [`platform_model::kabsch`])
+//! and the transfer of a home-frame result to the user's base and platform frames.
 
-use nalgebra::{Matrix3, Vector3};
-use platform_model::{Geometry, HomeGeometry, Leg, LegSet, ModelError, Pose};
-
-/// The rigid motion `x ↦ R x + t` (det R = +1) minimising `Σ |R pᵢ + t − qᵢ|²` (Kabsch).
-///
-/// Returns `None` with fewer than 3 points or when the points are collinear (the rotation about
-/// their line is then undetermined).
-///
-/// ```
-/// use nalgebra::{Unit, Vector3};
-/// let r = platform_model::rodrigues(&Unit::new_normalize(Vector3::new(1.0, 2.0, 3.0)), 0.7);
-/// let t = Vector3::new(5.0, -1.0, 2.0);
-/// let p = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 2.0, 0.0), Vector3::new(0.0, 0.0, 3.0), Vector3::new(1.0, 1.0, 1.0)];
-/// let q: Vec<_> = p.iter().map(|x| r * x + t).collect();
-/// let (r2, t2) = calib_solver::frames::kabsch(&p, &q).unwrap();
-/// approx::assert_relative_eq!(r2, r, epsilon = 1e-12);
-/// approx::assert_relative_eq!(t2, t, epsilon = 1e-12);
-/// ```
-pub fn kabsch(p: &[Vector3<f64>], q: &[Vector3<f64>]) -> Option<(Matrix3<f64>, Vector3<f64>)> {
-    if p.len() < 3 || p.len() != q.len() {
-        return None;
-    }
-    let n = p.len() as f64;
-    let cp = p.iter().sum::<Vector3<f64>>() / n;
-    let cq = q.iter().sum::<Vector3<f64>>() / n;
-    let mut h = Matrix3::zeros();
-    for (a, b) in p.iter().zip(q) {
-        h += (a - cp) * (b - cq).transpose();
-    }
-    let svd = h.svd(true, true);
-    let (u, vt) = (svd.u?, svd.v_t?);
-    let mut s = svd.singular_values;
-    // sort is not guaranteed: find the two largest to test collinearity
-    let mut sv: Vec<f64> = s.iter().cloned().collect();
-    sv.sort_by(|a, b| b.total_cmp(a));
-    if sv[1] <= 1e-12 * sv[0].max(f64::MIN_POSITIVE) {
-        return None;
-    }
-    let d = (vt.transpose() * u.transpose()).determinant().signum();
-    // correct a reflection by flipping the axis of the smallest singular value
-    let imin = (0..3).min_by(|a, b| s[*a].total_cmp(&s[*b])).unwrap_or(2);
-    s.fill(1.0);
-    s[imin] = d;
-    let r = vt.transpose() * Matrix3::from_diagonal(&s) * u.transpose();
-    Some((r, cq - r * cp))
-}
+use nalgebra::Vector3;
+use platform_model::{Geometry, HomeGeometry, Leg, LegSet, ModelError, Pose, kabsch};
 
 /// The distances between the identified points of `a` and `b` after the rigid motion that best
 /// aligns `a` onto `b` (Kabsch over every identified point jointly: the base points of `identified`
@@ -82,10 +38,10 @@ pub fn aligned_point_distances(a: &HomeGeometry, b: &HomeGeometry, identified: L
             .collect()
     };
     let (p, q) = (points(a), points(b));
-    let (r, t) = kabsch(&p, &q).unwrap_or((Matrix3::identity(), Vector3::zeros()));
+    let fit = kabsch(&p, &q).unwrap_or_else(Pose::identity);
     p.iter()
         .zip(&q)
-        .map(|(x, y)| (r * x + t - y).norm())
+        .map(|(x, y)| (fit.apply(x) - y).norm())
         .collect()
 }
 
@@ -108,9 +64,14 @@ pub fn to_user_frames(
     let legs: Vec<Leg> = identified.iter().collect();
     let src: Vec<Vector3<f64>> = legs.iter().map(|l| h.base[l.index()]).collect();
     let dst: Vec<Vector3<f64>> = legs.iter().map(|l| nominal.base()[l.index()]).collect();
-    let (rb, tb) = kabsch(&src, &dst).ok_or(ModelError::DegenerateHomeFrame)?;
-    let (rp, tp) =
-        kabsch(&h.platform, nominal.platform()).ok_or(ModelError::DegenerateHomeFrame)?;
+    let Pose {
+        rotation: rb,
+        position: tb,
+    } = kabsch(&src, &dst).ok_or(ModelError::DegenerateHomeFrame)?;
+    let Pose {
+        rotation: rp,
+        position: tp,
+    } = kabsch(&h.platform, nominal.platform()).ok_or(ModelError::DegenerateHomeFrame)?;
     let platform: [Vector3<f64>; 6] = std::array::from_fn(|i| rp * h.platform[i] + tp);
     // platform frame → home frame: x ↦ Rpᵀ(x − tp); home frame → base frame: y ↦ Rb y + tb
     let rot = rb * rp.transpose();

@@ -14,7 +14,7 @@
 //! Prints how many solves were certified complete, by which route, how many found the planted
 //! pose, the worst relative residual and the mean time per solve.
 
-use forward_kinematics::{Method, Route, SolveOptions, SolveTermination, pose_distance, solve_all};
+use forward_kinematics::{Method, Route, SolveOptions, SolveTermination, solve_all};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -92,7 +92,7 @@ fn main() {
         }
         if all
             .real()
-            .any(|s| pose_distance(&s.pose().unwrap(), &pose, 150.0) < 1e-6)
+            .any(|s| s.pose().unwrap().distance(&pose, 150.0) < 1e-6)
         {
             planted += 1;
         }

@@ -136,8 +136,5 @@ mod track;
 pub use error::FkError;
 pub use newton::{TrackOptions, TrackTermination, Tracked, platform_radius, track};
 pub use reference::dietmaier_1998;
-pub use solve::{
-    Assembly, Method, Route, Solution, SolveOptions, SolveTermination, pose_distance,
-    rotation_angle, solve_all,
-};
+pub use solve::{Assembly, Method, Route, Solution, SolveOptions, SolveTermination, solve_all};
 pub use start::{ASSEMBLY_MODES, MonodromyReport, StartSystem, generate_start_system};

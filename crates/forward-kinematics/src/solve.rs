@@ -169,34 +169,8 @@ impl Assembly {
     pub fn nearest_real(&self, pose: &Pose, size: f64) -> Option<Pose> {
         self.real()
             .filter_map(|s| s.pose())
-            .min_by(|a, b| pose_distance(a, pose, size).total_cmp(&pose_distance(b, pose, size)))
+            .min_by(|a, b| a.distance(pose, size).total_cmp(&b.distance(pose, size)))
     }
-}
-
-/// Position distance plus `size` times the rotation angle between two poses.
-pub fn pose_distance(a: &Pose, b: &Pose, size: f64) -> f64 {
-    (a.position - b.position).norm() + size * rotation_angle(&a.rotation, &b.rotation)
-}
-
-/// The angle (radians) of `a bᵀ`, accurate near 0 and π (`atan2` of its sine and cosine, not
-/// `acos` of the trace, which loses half the digits at small angles).
-///
-/// ```
-/// let r = platform_model::rodrigues(&nalgebra::Vector3::y_axis(), 1e-9);
-/// let a = forward_kinematics::rotation_angle(&r, &nalgebra::Matrix3::identity());
-/// approx::assert_relative_eq!(a, 1e-9, max_relative = 1e-6);
-/// ```
-pub fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    let m = a * b.transpose();
-    let s = Vector3::new(
-        m[(2, 1)] - m[(1, 2)],
-        m[(0, 2)] - m[(2, 0)],
-        m[(1, 0)] - m[(0, 1)],
-    )
-    .norm()
-        / 2.0;
-    let c = (m.trace() - 1.0) / 2.0;
-    s.atan2(c)
 }
 
 pub(crate) fn check_lengths(lengths: &[f64; 6]) -> Result<(), FkError> {
@@ -682,11 +656,10 @@ fn certify(
     solutions.sort_by(|a, b| match (a.real, b.real) {
         (true, false) => std::cmp::Ordering::Less,
         (false, true) => std::cmp::Ordering::Greater,
-        (true, true) => pose_distance(&a.real_part(), &home, size).total_cmp(&pose_distance(
-            &b.real_part(),
-            &home,
-            size,
-        )),
+        (true, true) => a
+            .real_part()
+            .distance(&home, size)
+            .total_cmp(&b.real_part().distance(&home, size)),
         (false, false) => a.imaginary_size().total_cmp(&b.imaginary_size()),
     });
     let found: usize = solutions.iter().map(|s| s.multiplicity).sum();

@@ -4,7 +4,7 @@ mod common;
 
 use forward_kinematics::{
     Assembly, FkError, Method, Route, SolveOptions, SolveTermination, StartSystem,
-    generate_start_system, pose_distance, solve_all,
+    generate_start_system, solve_all,
 };
 use nalgebra::{Matrix3, Unit, Vector3};
 use platform_model::{Geometry, Pose, builtin, rodrigues, strategies::arb_geometry};
@@ -44,7 +44,7 @@ proptest! {
             }
         }
         let size = platform_size(&g);
-        let nearest = all.real().map(|s| pose_distance(&s.pose().unwrap(), &pose, size)).fold(f64::INFINITY, f64::min);
+        let nearest = all.real().map(|s| s.pose().unwrap().distance(&pose, size)).fold(f64::INFINITY, f64::min);
         prop_assert!(nearest < 1e-7 * scale, "planted pose missed by {nearest}");
         // simple roots are pairwise distinct
         for i in 0..all.solutions.len() {
@@ -185,7 +185,7 @@ fn planar_base_and_platform_modes_come_in_mirror_pairs() {
         let mirror = Pose::new(m * p.rotation * m, m * p.position);
         let d = real
             .iter()
-            .map(|q| pose_distance(q, &mirror, 100.0))
+            .map(|q| q.distance(&mirror, 100.0))
             .fold(f64::INFINITY, f64::min);
         // 1e-4 (mm + 100 mm × rad): some modes are ill-conditioned (a length error of 1e-13 mm
         // moves them by 1e-6), distinct modes are millimetres apart
@@ -230,7 +230,7 @@ fn symmetric_planar_design_has_modes_at_infinity_and_says_so() {
         assert!(s.relative_residual < 1e-13, "{}", s.relative_residual);
     }
     let found = all.nearest_real(&pose, 100.0).unwrap();
-    assert!(pose_distance(&found, &pose, 100.0) < 1e-7);
+    assert!(found.distance(&pose, 100.0) < 1e-7);
 }
 
 #[test]
@@ -334,7 +334,7 @@ fn lengths_at_a_singularity_give_a_double_mode() {
     let double = all
         .solutions
         .iter()
-        .find(|s| s.real && pose_distance(&s.pose().unwrap(), &pose, 100.0) < 1e-2)
+        .find(|s| s.real && s.pose().unwrap().distance(&pose, 100.0) < 1e-2)
         .unwrap_or_else(|| {
             let near: Vec<_> = all
                 .solutions
@@ -344,7 +344,7 @@ fn lengths_at_a_singularity_give_a_double_mode() {
                         s.real,
                         s.singular,
                         s.multiplicity,
-                        pose_distance(&s.real_part(), &pose, 100.0),
+                        s.real_part().distance(&pose, 100.0),
                         s.imaginary_size(),
                     )
                 })

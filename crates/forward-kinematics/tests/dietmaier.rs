@@ -2,7 +2,7 @@
 
 mod common;
 
-use forward_kinematics::{Method, Route, SolveOptions, SolveTermination, pose_distance, solve_all};
+use forward_kinematics::{Method, Route, SolveOptions, SolveTermination, solve_all};
 
 #[test]
 fn dietmaier_has_forty_real_distinct_modes() {
@@ -37,7 +37,10 @@ fn dietmaier_has_forty_real_distinct_modes() {
     let mut closest = f64::INFINITY;
     for i in 0..real.len() {
         for j in 0..i {
-            let d = pose_distance(&real[i].pose().unwrap(), &real[j].pose().unwrap(), 1.0);
+            let d = real[i]
+                .pose()
+                .unwrap()
+                .distance(&real[j].pose().unwrap(), 1.0);
             closest = closest.min(d);
         }
     }

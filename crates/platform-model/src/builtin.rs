@@ -6,7 +6,7 @@ use crate::error::ModelError;
 use crate::files::ParseOptions;
 use crate::files::robot::parse_robot;
 use crate::geometry::Geometry;
-use crate::rotation::Pose;
+use crate::pose::Pose;
 
 /// A built-in robot: its name, where its numbers come from, and its robot file.
 #[derive(Debug, Clone, Copy)]

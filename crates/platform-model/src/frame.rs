@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ModelError;
 use crate::geometry::Geometry;
-use crate::rotation::Pose;
+use crate::pose::Pose;
 
 /// Relative size below which b₁, b₂, b₃ are treated as collinear.
 const COLLINEAR_TOLERANCE: f64 = 1e-9;

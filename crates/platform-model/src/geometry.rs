@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::ModelError;
 use crate::leg::Leg;
-use crate::rotation::Pose;
+use crate::pose::Pose;
 
 /// Distance below which two attachment points are taken to coincide, in mm.
 ///

@@ -71,6 +71,7 @@ mod geometry;
 mod leg;
 mod num;
 mod pair;
+mod pose;
 mod rotation;
 mod simulate;
 #[cfg(feature = "proptest-support")]
@@ -92,7 +93,8 @@ pub use geometry::{COINCIDENCE_TOLERANCE_MM, Geometry, ROTATION_TOLERANCE};
 pub use leg::{Leg, LegSet};
 pub use num::Num;
 pub use pair::{AngleInterval, ClampedPair, LegSinusoid, wrap};
-pub use rotation::{Pose, cross_matrix, rodrigues, rodrigues_dtheta, rotate_about_line};
+pub use pose::{Pose, axis_angle, kabsch, rotation_angle};
+pub use rotation::{cross_matrix, rodrigues, rodrigues_dtheta, rotate_about_line};
 pub use simulate::{Simulation, pair_angles, simulate};
 
 /// Loads a robot from `builtin:NAME` or from a file path, with the file's warnings.

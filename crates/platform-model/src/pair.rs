@@ -18,7 +18,8 @@ use nalgebra::{Unit, Vector3};
 use crate::error::ModelError;
 use crate::geometry::Geometry;
 use crate::leg::{Leg, LegSet};
-use crate::rotation::{Pose, cross_matrix};
+use crate::pose::Pose;
+use crate::rotation::cross_matrix;
 
 /// Two clamped legs, in the order written: the axis runs from the first leg's platform joint
 /// towards the second's.

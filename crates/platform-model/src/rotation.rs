@@ -1,4 +1,4 @@
-//! Rodrigues rotations and rigid poses.
+//! Rodrigues rotations (the pose type is in [`crate::pose`]).
 //!
 //! For a unit axis v and an angle θ (right-hand rule),
 //!
@@ -72,66 +72,6 @@ pub fn rotate_about_line(
     pivot + rodrigues(axis, theta) * (point - pivot)
 }
 
-/// A rigid pose: `x ↦ rotation · x + position` maps platform-frame points to the base frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// Rotation (platform frame to base frame).
-    pub rotation: Matrix3<f64>,
-    /// Position of the platform-frame origin in the base frame.
-    pub position: Vector3<f64>,
-}
-
-impl Pose {
-    /// A pose from its rotation and position (not checked; see [`crate::Geometry::new`]).
-    ///
-    /// ```
-    /// use nalgebra::{Matrix3, Vector3};
-    /// use platform_model::Pose;
-    /// let pose = Pose::new(Matrix3::identity(), Vector3::new(0.0, 0.0, 500.0));
-    /// approx::assert_relative_eq!(pose.apply(&Vector3::x()), Vector3::new(1.0, 0.0, 500.0));
-    /// ```
-    pub fn new(rotation: Matrix3<f64>, position: Vector3<f64>) -> Self {
-        Pose { rotation, position }
-    }
-
-    /// The identity pose.
-    ///
-    /// ```
-    /// use nalgebra::Vector3;
-    /// let p = Vector3::new(1.0, 2.0, 3.0);
-    /// approx::assert_relative_eq!(platform_model::Pose::identity().apply(&p), p);
-    /// ```
-    pub fn identity() -> Self {
-        Pose::new(Matrix3::identity(), Vector3::zeros())
-    }
-
-    /// Maps a platform-frame point to the base frame.
-    pub fn apply(&self, p: &Vector3<f64>) -> Vector3<f64> {
-        self.rotation * p + self.position
-    }
-
-    /// The pose followed by a rotation of `theta` about the base-frame line through `pivot` along `axis`.
-    ///
-    /// ```
-    /// use nalgebra::{Unit, Vector3};
-    /// use platform_model::Pose;
-    /// let turned = Pose::identity().rotated_about(&Vector3::zeros(), &Unit::new_normalize(Vector3::z()), 0.5);
-    /// approx::assert_relative_eq!(turned.rotation.determinant(), 1.0, epsilon = 1e-14);
-    /// ```
-    pub fn rotated_about(
-        &self,
-        pivot: &Vector3<f64>,
-        axis: &Unit<Vector3<f64>>,
-        theta: f64,
-    ) -> Pose {
-        let r = rodrigues(axis, theta);
-        Pose {
-            rotation: r * self.rotation,
-            position: pivot + r * (self.position - pivot),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,7 +142,5 @@ mod tests {
         let q = rotate_about_line(&p, &pivot, &axis, 1.1);
         assert_relative_eq!((q - pivot).norm(), (p - pivot).norm(), epsilon = 1e-12);
         assert_relative_eq!(rotate_about_line(&pivot, &pivot, &axis, 1.1), pivot);
-        let pose = Pose::identity().rotated_about(&pivot, &axis, 1.1);
-        assert_relative_eq!(pose.apply(&p), q, epsilon = 1e-12);
     }
 }

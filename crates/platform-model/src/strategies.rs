@@ -8,7 +8,8 @@ use proptest::prelude::*;
 use crate::files::protocol::{Motion, Noise, Protocol, ProtocolPair, Record};
 use crate::geometry::Geometry;
 use crate::pair::ClampedPair;
-use crate::rotation::{Pose, rodrigues};
+use crate::pose::Pose;
+use crate::rotation::rodrigues;
 
 /// A random 6-6 hexapod: base joints in three pairs on a circle of radius 200..500 mm, platform
 /// joints in three pairs (offset by 60°) on a circle of 80..250 mm, every joint jittered by up to

@@ -16,9 +16,7 @@
 
 use std::io::Write;
 
-use forward_kinematics::{
-    SolveOptions, TrackOptions, platform_radius, rotation_angle, solve_all, track,
-};
+use forward_kinematics::{SolveOptions, TrackOptions, platform_radius, solve_all, track};
 use nalgebra::{Unit, Vector3};
 use platform_model::{Geometry, Pose, rodrigues};
 use plotters::prelude::*;
@@ -131,12 +129,12 @@ pub fn candidate_grid(truth: &Geometry) -> Vec<Pose> {
 /// `model` expressed in the truth's base and platform frames (Kabsch, all six points each), and
 /// the two RMS alignment residuals (mm).
 pub fn align(model: &Geometry, truth: &Geometry) -> Result<(Geometry, f64, f64), String> {
-    let (rb, tb) = calib_solver::frames::kabsch(model.base(), truth.base())
+    let fb = platform_model::kabsch(model.base(), truth.base())
         .ok_or("base points are collinear: no alignment")?;
-    let (rp, tp) = calib_solver::frames::kabsch(model.platform(), truth.platform())
+    let fp = platform_model::kabsch(model.platform(), truth.platform())
         .ok_or("platform points are collinear: no alignment")?;
-    let base: [Vector3<f64>; 6] = std::array::from_fn(|i| rb * model.base()[i] + tb);
-    let platform: [Vector3<f64>; 6] = std::array::from_fn(|i| rp * model.platform()[i] + tp);
+    let base: [Vector3<f64>; 6] = std::array::from_fn(|i| fb.apply(&model.base()[i]));
+    let platform: [Vector3<f64>; 6] = std::array::from_fn(|i| fp.apply(&model.platform()[i]));
     let rms = |a: &[Vector3<f64>; 6], b: &[Vector3<f64>; 6]| {
         ((0..6).map(|i| (a[i] - b[i]).norm_squared()).sum::<f64>() / 6.0).sqrt()
     };
@@ -213,7 +211,7 @@ pub fn evaluate(truth: &Geometry, models: &[Geometry]) -> Result<AccuracyReport,
             fallbacks += usize::from(fell_back);
             errors.push((
                 (got.position - pose.position).norm(),
-                rotation_angle(&got.rotation, &pose.rotation).to_degrees(),
+                got.angle_to(pose).to_degrees(),
             ));
         }
         out.push(ModelAccuracy {
@@ -240,7 +238,7 @@ pub fn svg(report: &AccuracyReport, truth: &Geometry) -> Result<String, String> 
                 .dot(&(home.rotation * Vector3::z()))
                 .abs()
                 < 1e-9
-                && rotation_angle(&p.rotation, &home.rotation) < 1e-12
+                && p.angle_to(&home) < 1e-12
         })
         .collect();
     let local = |p: &Pose| home.rotation.transpose() * (p.position - home.position);

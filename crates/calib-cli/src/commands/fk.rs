@@ -182,32 +182,10 @@ fn residual(robot: &Geometry, pose: &Pose, lengths: &[f64; 6]) -> f64 {
 }
 
 /// Axis (unit) and angle (degrees) of a rotation, for the text report.
-/// Axis and angle (degrees, in [0, 180]) of a rotation matrix. The angle is
-/// `atan2(|s|, (tr R − 1)/2)` with `s` the axial vector of the skew part (no arccos of a value
-/// rounding pushed past ±1); the axis is `s/|s|`, except near 180°, where `s` vanishes and the
-/// axis is the largest column of `R + I` (`R + I = 2 n nᵀ` at 180°), signed like `s`.
+/// Axis and angle (degrees, in [0, 180]) of a rotation matrix ([`platform_model::axis_angle`]).
 fn axis_angle(r: &nalgebra::Matrix3<f64>) -> (nalgebra::Vector3<f64>, f64) {
-    let s = nalgebra::Vector3::new(
-        r[(2, 1)] - r[(1, 2)],
-        r[(0, 2)] - r[(2, 0)],
-        r[(1, 0)] - r[(0, 1)],
-    ) / 2.0;
-    let c = ((r.trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
-    let angle = s.norm().atan2(c);
-    if angle < 1e-12 {
-        return (nalgebra::Vector3::z(), 0.0);
-    }
-    let axis = if c > -0.9 {
-        s / s.norm()
-    } else {
-        let m = r + nalgebra::Matrix3::identity();
-        let k = (0..3)
-            .max_by(|&a, &b| m.column(a).norm().total_cmp(&m.column(b).norm()))
-            .unwrap_or(0);
-        let n = m.column(k).normalize();
-        if n.dot(&s) < 0.0 { -n } else { n }
-    };
-    (axis, angle.to_degrees())
+    let (axis, angle) = platform_model::axis_angle(r);
+    (axis.into_inner(), angle.to_degrees())
 }
 
 /// Exit 1 (after the list is printed) when no assembly mode is real: the lengths are those of no
@@ -345,34 +323,4 @@ pub fn run(args: &FkArgs, out: &mut dyn Write) -> Result<(), CliError> {
         w(out, "  (complex modes: --json lists them)".into())?;
     }
     no_real_mode(&all)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::axis_angle;
-    use nalgebra::{Matrix3, Unit, Vector3};
-
-    /// Planted axes and angles, 180° and near it included, are recovered from their matrices.
-    #[test]
-    fn axis_angle_recovers_planted_rotations_up_to_180_degrees() {
-        for (axis, deg) in [
-            (Vector3::new(0.7057, 0.0, 0.7085), 180.0f64),
-            (Vector3::new(-0.3822, -0.879, 0.285), 179.9999),
-            (Vector3::new(1.0, 2.0, 3.0), 90.0),
-            (Vector3::new(0.0, 0.0, 1.0), 1e-6),
-            (Vector3::new(-1.0, 0.5, 0.2), 150.0),
-        ] {
-            let n = Unit::new_normalize(axis);
-            let r: Matrix3<f64> = platform_model::rodrigues(&n, deg.to_radians());
-            let (a, d) = axis_angle(&r);
-            assert!((d - deg).abs() < 1e-6, "{deg}: {d}");
-            // at 180° the axis is determined up to sign
-            let err = if deg == 180.0 {
-                (a - n.into_inner()).norm().min((a + n.into_inner()).norm())
-            } else {
-                (a - n.into_inner()).norm()
-            };
-            assert!(err < 1e-6, "{deg}°: axis {a:?} vs {n:?}");
-        }
-    }
 }

@@ -7,7 +7,7 @@ use serde::Deserialize;
 
 use crate::error::{KeyProblem, ModelError};
 use crate::geometry::Geometry;
-use crate::rotation::Pose;
+use crate::pose::Pose;
 
 use super::keys::{Keys, diagnose_failure, unknown_keys};
 use super::values::{
