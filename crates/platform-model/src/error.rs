@@ -492,6 +492,14 @@ pub enum KeyProblem {
         /// The accepted values, as a phrase.
         expected: &'static str,
     },
+    /// A string that does not have the required form (a date, a hash).
+    #[error("\"{value}\" is not {expected}")]
+    Malformed {
+        /// The value given.
+        value: String,
+        /// The form required, as a phrase (e.g. "an RFC 3339 UTC date").
+        expected: &'static str,
+    },
     /// The value is invalid for a reason the model states.
     #[error("{0}")]
     Invalid(#[source] Box<ModelError>),

@@ -58,6 +58,10 @@
 //! - `rand`, `rand_chacha`, `rand_distr`: seeded, portable, reproducible measurement noise
 //!   (ChaCha8 gives the same stream on every platform).
 //! - `thiserror`: the typed [`ModelError`].
+//! - `sha2`: the SHA-256 of a calibration's input files, recorded in the `[provenance]` of a
+//!   calibrated robot file (RustCrypto's implementation, checked against the FIPS vectors).
+//! - `humantime`: RFC 3339 dates of the provenance, written and checked.
+//! - `serde_json`: the JSON geometry document of [`files::export`].
 //! - `proptest` (optional, feature `proptest-support`): strategies for random platforms.
 #![deny(missing_docs)]
 
@@ -86,7 +90,10 @@ pub use files::protocol::{
     MIN_ANGLE_SEPARATION_DEG, Motion, Noise, Protocol, ProtocolPair, REFERENCE_ANGLES_DEG, Record,
     parse_protocol, write_protocol,
 };
-pub use files::robot::{parse_robot, write_robot};
+pub use files::robot::{
+    MAX_RFC3339_SECONDS, Provenance, ProvenanceInput, RobotFile, parse_robot, parse_robot_file,
+    rfc3339_utc, sha256_hex, write_robot, write_robot_file,
+};
 pub use files::{FileWarning, MAX_LENGTH_MM, ParseOptions, Parsed};
 pub use frame::{HomeFrame, HomeGeometry};
 pub use geometry::{COINCIDENCE_TOLERANCE_MM, Geometry, ROTATION_TOLERANCE};

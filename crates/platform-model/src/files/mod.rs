@@ -22,6 +22,7 @@
 //! every protocol read from a file. A few radian values are not the image of any `f64` degree
 //! value; those are written as the degree value that reads back nearest, within one ulp.
 
+pub mod export;
 mod keys;
 pub mod measurements;
 pub mod protocol;
