@@ -47,6 +47,23 @@ pub enum Command {
     Fk(FkArgs),
     /// Pose accuracy of models of a robot: command poses through each model, see where the truth goes.
     Accuracy(AccuracyArgs),
+    /// Export a robot's geometry for a controller: LinuxCNC genhexkins HAL, or plain JSON.
+    Export(ExportArgs),
+}
+
+/// Arguments of `gough-calib export`.
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The robot: a robot file (e.g. written by `calibrate -o`) or `builtin:NAME`.
+    #[arg(long, value_name = "ROBOT")]
+    pub robot: String,
+    /// `linuxcnc`: `setp` lines of genhexkins's pins, to `source` after `loadrt genhexkins`;
+    /// `json`: a plain geometry document.
+    #[arg(long, value_name = "FORMAT", value_parser = ["linuxcnc", "json"])]
+    pub format: String,
+    /// Write here (atomically, only on success) instead of to standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 /// Arguments of `gough-calib compare`.

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use platform_model::{
-    FileWarning, Geometry, Measurements, ModelError, ParseOptions, Protocol, parse_measurements,
-    parse_protocol, parse_robot,
+    FileWarning, Geometry, Measurements, ModelError, ParseOptions, Protocol, RobotFile,
+    parse_measurements, parse_protocol, parse_robot_file,
 };
 
 use crate::error::CliError;
@@ -29,12 +29,17 @@ impl RobotSpec {
 
     /// Loads and validates the robot (unknown keys of a file are reported on stderr).
     pub fn load(&self) -> Result<Geometry, CliError> {
+        self.load_file().map(|f| f.geometry)
+    }
+
+    /// Loads and validates the robot with its `not_identified` list and `[provenance]`.
+    pub fn load_file(&self) -> Result<RobotFile, CliError> {
         match self.path() {
             None => platform_model::load_robot(&self.0)
-                .map(|p| p.value)
+                .map(|p| RobotFile::new(p.value))
                 .map_err(|e| CliError::input(&self.0, e)),
             Some(p) => {
-                let parsed = parse_robot(&read_text(p)?, &ParseOptions::default())
+                let parsed = parse_robot_file(&read_text(p)?, &ParseOptions::default())
                     .map_err(|e| CliError::input(&self.0, e))?;
                 warn(&self.0, &parsed.warnings);
                 Ok(parsed.value)

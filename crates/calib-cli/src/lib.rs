@@ -5,7 +5,8 @@
 //! Layout: [`args`] (raw clap arguments and the subcommand enum), [`commands`] (one module per
 //! subcommand), [`input`] (reading files and `builtin:NAME`), [`json`] (the schema of every
 //! `--json` output), [`output`] (atomic output files
-//! that never overwrite an input), [`error`] (messages and exit statuses).
+//! that never overwrite an input), [`provenance`] (what `calibrate -o` records), [`error`]
+//! (messages and exit statuses).
 
 pub mod args;
 pub mod commands;
@@ -13,6 +14,7 @@ pub mod error;
 pub mod input;
 pub mod json;
 pub mod output;
+pub mod provenance;
 
 use std::ffi::OsString;
 use std::io::{self, Write};

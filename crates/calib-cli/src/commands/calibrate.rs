@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use calib_solver::diagnosis::{SigmaSource, Suspect};
 use calib_solver::{Calibration, CalibrationOptions, Candidate, SolveError, calibrate_unchecked};
 use nalgebra::Vector3;
-use platform_model::{Geometry, Leg, Measurements, ParseOptions, Quantity, write_robot};
+use platform_model::{Geometry, Leg, Measurements, ParseOptions, Quantity};
 
 use crate::args::CalibrateArgs;
 use crate::error::CliError;
@@ -457,6 +457,7 @@ pub fn robot_file(
     nominal: &Geometry,
     best_user: &Geometry,
     m_path: &str,
+    provenance: Option<platform_model::Provenance>,
 ) -> String {
     let not_identified = cal.not_identified();
     let mut lines = vec![
@@ -488,14 +489,23 @@ pub fn robot_file(
         nominal.name()
     ));
     let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
-    let keys: Vec<&str> = not_identified.iter().map(String::as_str).collect();
-    write_robot(best_user, &refs, &keys)
+    let file = platform_model::RobotFile {
+        geometry: best_user.clone(),
+        not_identified,
+        provenance,
+    };
+    platform_model::write_robot_file(&file, &refs)
 }
 
 /// Runs `calibrate`: the report (or JSON) first, the `-o` file last, so that nothing is written
 /// when the report cannot be.
 pub fn run(args: &CalibrateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let config = Config::from_args(args)?;
+    // provenance of the -o file: inputs hashed before the calibration reads them
+    let epoch = std::env::var(crate::provenance::SOURCE_DATE_EPOCH).ok();
+    let pending = (config.output.as_ref())
+        .map(|_| crate::provenance::Pending::gather(args, epoch.as_deref()))
+        .transpose()?;
     let (nominal, m, cal) = solve(&config)?;
     let name = format!("{}-calibrated", nominal.name());
     // a best candidate that cannot be put in the nominal's frames (e.g. an absurd offset) is a
@@ -524,11 +534,15 @@ pub fn run(args: &CalibrateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     verdict.map_err(|e| refusal(&config, e))?;
     let best_user = user.map_err(|reason| CliError::NoSolution { reason })?;
     if let Some(o) = &config.output {
+        let provenance = pending
+            .map(|p| p.finish(cal.sigma, cal.sigma_estimated))
+            .transpose()?;
         let text = robot_file(
             &cal,
             &nominal,
             &best_user,
             &config.measurements.display().to_string(),
+            provenance,
         );
         output::write_atomic(o, text.as_bytes())?;
         if !config.json {

@@ -11,6 +11,7 @@ pub mod accuracy;
 pub mod calibrate;
 pub mod compare;
 pub mod demo;
+pub mod export;
 pub mod fk;
 pub mod plan;
 pub mod robots;
@@ -31,5 +32,6 @@ pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> 
         Command::Compare(args) => compare::run(args, out),
         Command::Fk(args) => fk::run(args, out),
         Command::Accuracy(args) => accuracy::run(args, out),
+        Command::Export(args) => export::run(args, out),
     }
 }

@@ -43,7 +43,7 @@ use serde::Serialize;
 use super::robot::{Provenance, RobotFile};
 
 /// The longest comment line written into a HAL file, in bytes (HAL's limit is 1023).
-pub const HAL_COMMENT_WIDTH: usize = 100;
+pub const HAL_COMMENT_WIDTH: usize = 200;
 
 /// The output formats of [`export`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
