@@ -494,6 +494,206 @@ fn our_forward_kinematics_equals_genhexkins_newton_on_the_exported_geometry() {
     );
 }
 
+/// A headless LinuxCNC "display" (the INI's `[DISPLAY] DISPLAY`): machine on, every joint homed
+/// (absolute encoders, no move), then for each set of strut lengths of `targets.json` the six
+/// joint feedbacks are set and the pose that motion's forward kinematics — genhexkins — reports is
+/// recorded in `result.json`.
+const FK_DISPLAY: &str = r#"#!/usr/bin/python3
+import json, os, sys, time
+import hal, linuxcnc
+
+here = os.path.dirname(os.path.abspath(__file__))
+h = hal.component("gough_fk_probe")
+h.ready()
+s = linuxcnc.stat()
+c = linuxcnc.command()
+
+def set_joints(lengths):
+    for j, length in enumerate(lengths):
+        hal.set_p("joint.%d.motor-pos-fb" % j, repr(float(length)))
+
+targets = json.load(open(os.path.join(here, "targets.json")))
+set_joints(targets[0])
+
+def until(cond, act=None, seconds=60.0):
+    # a loaded machine may miss a command or be slow to report: act again until cond holds
+    end, next_act = time.time() + seconds, 0.0
+    while time.time() < end:
+        s.poll()
+        if cond():
+            return True
+        if act and time.time() >= next_act:
+            act()
+            next_act = time.time() + 1.0
+        time.sleep(0.05)
+    return False
+
+until(lambda: s.task_state == linuxcnc.STATE_ON,
+      lambda: (c.state(linuxcnc.STATE_ESTOP_RESET), c.state(linuxcnc.STATE_ON)))
+homed = lambda: all(s.homed[j] for j in range(6))
+until(homed, lambda: (c.mode(linuxcnc.MODE_MANUAL), c.home(-1)))
+out = {"homed": homed(), "poses": []}
+for t in targets:
+    set_joints(t)
+    # the joints read the lengths, then a few more servo cycles of forward kinematics
+    until(lambda: all(abs(s.joint[j]["input"] - t[j]) < 1e-9 for j in range(6)), seconds=10.0)
+    time.sleep(0.05)
+    s.poll()
+    out["poses"].append(list(s.actual_position[:6]))
+json.dump(out, open(os.path.join(here, "result.json"), "w"))
+c.state(linuxcnc.STATE_OFF)
+"#;
+
+/// An INI for a simulated genhexkins hexapod whose joints are the HAL file `geometry`'s: every
+/// joint an absolute encoder homed where it stands (`HOME_OFFSET = 0`: joint = `motor-pos-fb`),
+/// following errors ignored (the feedback is set, not driven), `[TRAJ] HOME` the file's.
+fn fk_ini(dir: &Path, geometry: &Path, home: [f64; 6]) -> PathBuf {
+    let home: Vec<String> = home.iter().map(|x| format!("{x:?}")).collect();
+    let mut ini = format!(
+        "[EMC]\nVERSION = 1.1\nMACHINE = gough-calib genhexkins probe\n\
+         [DISPLAY]\nDISPLAY = {display}\n\
+         [RS274NGC]\nPARAMETER_FILE = {dir}/probe.var\n\
+         [EMCMOT]\nEMCMOT = motmod\nCOMM_TIMEOUT = 1.0\nSERVO_PERIOD = 1000000\n\
+         [TASK]\nTASK = milltask\nCYCLE_TIME = 0.010\n\
+         [HAL]\nHALFILE = {dir}/probe.hal\n\
+         [TRAJ]\nHOME = {home}\nCOORDINATES = X Y Z A B C\nLINEAR_UNITS = mm\n\
+         ANGULAR_UNITS = degree\nMAX_LINEAR_VELOCITY = 100.0\n\
+         [EMCIO]\nEMCIO = io\nCYCLE_TIME = 0.100\nTOOL_TABLE = {dir}/probe.tbl\n\
+         [KINS]\nKINEMATICS = genhexkins\nJOINTS = 6\n",
+        display = dir.join("fk_display.py").display(),
+        dir = dir.display(),
+        home = home.join(" ")
+    );
+    for n in 0..6 {
+        ini += &format!(
+            "[JOINT_{n}]\nTYPE = LINEAR\nMAX_VELOCITY = 100.0\nMAX_ACCELERATION = 1000.0\n\
+             MIN_LIMIT = 1.0\nMAX_LIMIT = 100000.0\nFERROR = 1e9\nMIN_FERROR = 1e9\n\
+             HOME_OFFSET = 0.0\nHOME = 0.0\nHOME_SEARCH_VEL = 0.0\nHOME_ABSOLUTE_ENCODER = 2\n\
+             HOME_SEQUENCE = 0\n"
+        );
+    }
+    for a in ["X", "Y", "Z", "A", "B", "C"] {
+        ini += &format!(
+            "[AXIS_{a}]\nMIN_LIMIT = -100000.0\nMAX_LIMIT = 100000.0\nMAX_VELOCITY = 100.0\n\
+             MAX_ACCELERATION = 1000.0\n"
+        );
+    }
+    fs::write(
+        dir.join("probe.hal"),
+        format!(
+            "loadrt [KINS]KINEMATICS\n\
+             loadrt [EMCMOT]EMCMOT servo_period_nsec=[EMCMOT]SERVO_PERIOD num_joints=[KINS]JOINTS\n\
+             addf motion-command-handler servo-thread\naddf motion-controller servo-thread\n\
+             source {}\n\
+             net estop-loop iocontrol.0.user-enable-out => iocontrol.0.emc-enable-in\n",
+            geometry.display()
+        ),
+    )
+    .unwrap();
+    fs::write(dir.join("probe.tbl"), "").unwrap();
+    let script = dir.join("fk_display.py");
+    fs::write(&script, FK_DISPLAY).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        fs::set_permissions(&script, fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let path = dir.join("probe.ini");
+    fs::write(&path, ini).unwrap();
+    path
+}
+
+#[test]
+fn linuxcncs_own_forward_kinematics_recovers_planted_poses_from_the_exported_geometry() {
+    let Some(_) = linuxcnc() else { return };
+    let Some(launcher) = on_path("linuxcnc") else {
+        panic!("halrun is installed but the `linuxcnc` launcher is not")
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let (robot, _) = calibrated(dir.path());
+    let g = read_file(&robot).geometry;
+    let geometry = dir.path().join("geometry.hal");
+    let hal = export(s(&robot), "linuxcnc", &geometry);
+    let ini = fk_ini(dir.path(), &geometry, traj_home(&hal));
+    let poses = poses_around(g.home(), 12);
+    let targets: Vec<[f64; 6]> = poses.iter().map(|p| g.leg_lengths(p)).collect();
+    fs::write(
+        dir.path().join("targets.json"),
+        serde_json::to_string(&targets).unwrap(),
+    )
+    .unwrap();
+    let _one = HAL.lock().unwrap_or_else(|e| e.into_inner());
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        fs::set_permissions(dir.path(), fs::Permissions::from_mode(0o777)).unwrap();
+    }
+    let mut c = Command::new("timeout");
+    c.arg("180")
+        .arg(&launcher)
+        .arg(&ini)
+        .current_dir(dir.path());
+    // no display and no terminal: a stale instance is cleaned up without asking; its log files
+    // go to the temporary directory
+    c.env_remove("DISPLAY").env("HOME", dir.path());
+    c.env("RTAPI_FIFO_PATH", dir.path().join("rtapi_fifo"));
+    if is_root() {
+        c.env("RTAPI_UID", "65534");
+    }
+    let o = c.stdin(std::process::Stdio::null()).output().unwrap();
+    let result = fs::read_to_string(dir.path().join("result.json")).unwrap_or_else(|_| {
+        panic!(
+            "LinuxCNC wrote no result (exit {:?}):\n{}\n{}",
+            o.status.code(),
+            stdout(&o),
+            support::stderr(&o)
+        )
+    });
+    let v: serde_json::Value = serde_json::from_str(&result).unwrap();
+    let log = |name: &str| fs::read_to_string(dir.path().join(name)).unwrap_or_default();
+    assert_eq!(
+        v["homed"],
+        true,
+        "LinuxCNC did not home: {result}\n{}\n{}\n{}",
+        stdout(&o),
+        support::stderr(&o),
+        log("linuxcnc_print.txt")
+    );
+    let mut worst = [0.0f64; 2];
+    for (k, (target, q)) in poses.iter().zip(v["poses"].as_array().unwrap()).enumerate() {
+        let q: Vec<f64> = q
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let theirs = Pose::new(
+            rpy_matrix(q[3].to_radians(), q[4].to_radians(), q[5].to_radians()),
+            Vector3::new(q[0], q[1], q[2]),
+        );
+        let d = pose_distance(target, &theirs, g.platform());
+        assert!(
+            d <= 1e-9,
+            "pose {k}: LinuxCNC's FK is {d:e} mm from the planted pose"
+        );
+        let tight = TrackOptions {
+            tolerance_mm: 1e-11,
+            ..TrackOptions::default()
+        };
+        let ours = track(&g, &targets[k], g.home(), &tight).unwrap();
+        let e = pose_distance(&ours.pose, &theirs, g.platform());
+        assert!(e <= 1e-9, "pose {k}: LinuxCNC's FK is {e:e} mm from ours");
+        worst = [worst[0].max(d), worst[1].max(e)];
+    }
+    eprintln!(
+        "LinuxCNC (motion + genhexkins) at {} planted poses: {:.1e} mm from the planted pose, \
+         {:.1e} mm from our track",
+        poses.len(),
+        worst[0],
+        worst[1]
+    );
+}
+
 #[test]
 fn calibrate_records_its_provenance_and_the_exports_carry_it() {
     let dir = tempfile::tempdir().unwrap();
