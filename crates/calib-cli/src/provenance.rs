@@ -102,6 +102,8 @@ impl Pending {
         args: &CalibrateArgs,
         source_date_epoch: Option<&str>,
     ) -> Result<Pending, CliError> {
+        // a bad SOURCE_DATE_EPOCH is a usage error: before anything is read
+        let date = date(source_date_epoch)?;
         let nominal = RobotSpec::new(&args.nominal);
         let mut inputs = Vec::new();
         let mut files = Vec::new();
@@ -127,7 +129,7 @@ impl Pending {
         ));
         files.push(Some(m.clone()));
         Ok(Pending {
-            date: date(source_date_epoch)?,
+            date,
             command: calibrate_command(args),
             inputs,
             files,

@@ -229,6 +229,24 @@ fn poses_around(home: &Pose, n: usize) -> Vec<Pose> {
         .collect()
 }
 
+/// `calibrate --noise-amplitude 0.001 -o out` of `m` against the built-in nominal, with the
+/// date fixed by `SOURCE_DATE_EPOCH`.
+fn calibrate_fixed_date(m: &Path, out: &Path, epoch: &str) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gough-calib"))
+        .args(["calibrate", "--nominal", "builtin:nategh-agheli-2009"])
+        .args([
+            "--measurements",
+            s(m),
+            "--noise-amplitude",
+            "0.001",
+            "-o",
+            s(out),
+        ])
+        .env("SOURCE_DATE_EPOCH", epoch)
+        .output()
+        .unwrap()
+}
+
 /// A calibrated robot (readings, offsets identified, tilted home) written by `calibrate -o` with
 /// a fixed date: (robot file, measurement file).
 fn calibrated(dir: &Path) -> (PathBuf, PathBuf) {
@@ -251,19 +269,7 @@ fn calibrated(dir: &Path) -> (PathBuf, PathBuf) {
         s(&m),
     ]));
     let robot = dir.join("calibrated.toml");
-    let o = Command::new(env!("CARGO_BIN_EXE_gough-calib"))
-        .args(["calibrate", "--nominal", "builtin:nategh-agheli-2009"])
-        .args([
-            "--measurements",
-            s(&m),
-            "--noise-amplitude",
-            "0.001",
-            "-o",
-            s(&robot),
-        ])
-        .env("SOURCE_DATE_EPOCH", "1767225600")
-        .output()
-        .unwrap();
+    let o = calibrate_fixed_date(&m, &robot, "1767225600");
     ok(&o);
     (robot, m)
 }
@@ -745,19 +751,7 @@ fn calibrate_records_its_provenance_and_the_exports_carry_it() {
     );
     // reproducible with SOURCE_DATE_EPOCH: the same command writes the same bytes
     let again = dir.path().join("again.toml");
-    let o = Command::new(env!("CARGO_BIN_EXE_gough-calib"))
-        .args(["calibrate", "--nominal", "builtin:nategh-agheli-2009"])
-        .args([
-            "--measurements",
-            s(&m),
-            "--noise-amplitude",
-            "0.001",
-            "-o",
-            s(&again),
-        ])
-        .env("SOURCE_DATE_EPOCH", "1767225600")
-        .output()
-        .unwrap();
+    let o = calibrate_fixed_date(&m, &again, "1767225600");
     ok(&o);
     let again_text = fs::read_to_string(&again).unwrap();
     assert_eq!(again_text.replace(s(&again), s(&robot)), text);
@@ -843,6 +837,15 @@ fn export_to_stdout_and_the_offsets_note() {
     assert!(json.contains("\"offsets_mm\": null"), "{json}");
 }
 
+/// `export --robot ROBOT --format FORMAT -o OUT`, which must fail with `code`: its message.
+#[track_caller]
+fn export_fails(robot: &str, format: &str, out: &str, code: i32) -> String {
+    assert_fails(
+        &gough_calib(&["export", "--robot", robot, "--format", format, "-o", out]),
+        code,
+    )
+}
+
 #[test]
 fn export_failures_exit_2_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
@@ -852,74 +855,25 @@ fn export_failures_exit_2_and_write_nothing() {
     fs::write(&robot, platform_model::write_robot(&g, &[], &[])).unwrap();
     let before = fs::read(&robot).unwrap();
     // unknown format, missing format
-    let err = assert_fails(
-        &gough_calib(&[
-            "export",
-            "--robot",
-            s(&robot),
-            "--format",
-            "urdf",
-            "-o",
-            s(&out),
-        ]),
-        2,
-    );
+    let err = export_fails(s(&robot), "urdf", s(&out), 2);
     assert!(err.contains("urdf") && err.contains("linuxcnc"), "{err}");
     assert_fails(&gough_calib(&["export", "--robot", s(&robot)]), 2);
     // onto its own input
-    let err = assert_fails(
-        &gough_calib(&[
-            "export",
-            "--robot",
-            s(&robot),
-            "--format",
-            "json",
-            "-o",
-            s(&robot),
-        ]),
-        2,
-    );
+    let err = export_fails(s(&robot), "json", s(&robot), 2);
     assert!(err.contains("would overwrite input"), "{err}");
     assert_eq!(fs::read(&robot).unwrap(), before);
     // a missing file, an unknown built-in
     let missing = dir.path().join("none.toml");
-    let err = assert_fails(
-        &gough_calib(&[
-            "export",
-            "--robot",
-            s(&missing),
-            "--format",
-            "json",
-            "-o",
-            s(&out),
-        ]),
-        2,
-    );
+    let err = export_fails(s(&missing), "json", s(&out), 2);
     assert!(err.contains("none.toml"), "{err}");
-    let err = assert_fails(
-        &gough_calib(&[
-            "export",
-            "--robot",
-            "builtin:nope",
-            "--format",
-            "json",
-            "-o",
-            s(&out),
-        ]),
-        2,
-    );
+    let err = export_fails("builtin:nope", "json", s(&out), 2);
     assert!(err.contains("builtin:nope"), "{err}");
     assert!(!out.exists());
     // an invalid SOURCE_DATE_EPOCH refuses calibrate -o before any work
-    let o = Command::new(env!("CARGO_BIN_EXE_gough-calib"))
-        .args(["calibrate", "--nominal", "builtin:nategh-agheli-2009"])
-        .args(["--measurements", s(&missing), "-o", s(&out)])
-        .env("SOURCE_DATE_EPOCH", "yesterday")
-        .output()
-        .unwrap();
+    let o = calibrate_fixed_date(&missing, &out, "yesterday");
     let err = assert_fails(&o, 2);
     assert!(
-        err.contains("SOURCE_DATE_EPOCH") || err.contains("none.toml"),
+        err.contains("SOURCE_DATE_EPOCH must be a whole number"),
         "{err}"
     );
     assert!(!out.exists());
@@ -943,18 +897,7 @@ fn every_bad_robot_of_the_corpus_fails_export_with_its_message() {
         let path = bad.join(name);
         for format in ["linuxcnc", "json"] {
             let out = dir.path().join(format!("{name}.{format}"));
-            let err = assert_fails(
-                &gough_calib(&[
-                    "export",
-                    "--robot",
-                    s(&path),
-                    "--format",
-                    format,
-                    "-o",
-                    s(&out),
-                ]),
-                entry.exit,
-            );
+            let err = export_fails(s(&path), format, s(&out), entry.exit);
             assert!(
                 err.contains(&entry.fragment) && err.contains(name.as_str()),
                 "{name}: expected `{}` in: {err}",
