@@ -1284,8 +1284,8 @@ fn unknown_keys_are_warnings_naming_path_and_known_keys() {
         warnings,
         [
             "unknown key `home.rotaton` ignored (known: position, rotation)",
-            "unknown key `limit` ignored (known: name, units, base, platform, home, limits, offsets, not_identified)",
-            "unknown key `nmae` ignored (known: name, units, base, platform, home, limits, offsets, not_identified)",
+            "unknown key `limit` ignored (known: name, units, base, platform, home, limits, offsets, not_identified, provenance)",
+            "unknown key `nmae` ignored (known: name, units, base, platform, home, limits, offsets, not_identified, provenance)",
         ]
     );
     let robot = format!(
