@@ -137,104 +137,19 @@ fn resolve_angles(
 /// assert!(matches!(err.key_problem(), Some(KeyProblem::PoseAtHome { .. })));
 /// ```
 pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelError> {
-    let parameter = match protocol.noise {
-        Noise::None => 0.0,
-        Noise::Uniform { amplitude } => amplitude,
-        Noise::Gaussian { sigma } => sigma,
-    };
-    if !(parameter.is_finite() && (0.0..=MAX_LENGTH_MM).contains(&parameter)) {
-        return Err(ModelError::AbsurdNoise {
-            value: parameter,
-            max: MAX_LENGTH_MM,
-        });
-    }
-    // what a leg records: its length, or its length less its offset
-    let (quantity, zero) = match protocol.record {
-        Record::Lengths => (Quantity::Length, [0.0; 6]),
-        Record::Readings => (
-            Quantity::Reading,
-            g.offsets().ok_or_else(|| ModelError::NoOffsets {
-                robot: g.name().to_string(),
-            })?,
-        ),
-    };
+    check_noise(protocol.noise)?;
+    let (quantity, zero) = recorded_zero(g, protocol.record)?;
     let mut noise = NoiseSource::new(protocol.noise, protocol.seed);
     let exact_home = g.home_lengths();
     let home: [f64; 6] = std::array::from_fn(|i| exact_home[i] - zero[i] + noise.sample());
     let mut pairs = Vec::with_capacity(protocol.pairs.len());
     let mut all_angles = Vec::with_capacity(protocol.pairs.len());
-    for (b, pp) in protocol.pairs.iter().enumerate() {
-        let (list, driven) = match &pp.motion {
-            Motion::Driven { leg, .. } => ("lengths", Some(*leg)),
-            Motion::Angles(_) => ("angles", None),
-        };
-        let pose_key = |i: usize| format!("pair[{b}].{list}[{i}]");
-        let angles =
-            resolve_angles(g, pp.pair, &pp.motion).map_err(|(i, e)| e.at_key(pose_key(i)))?;
-        // what a pose is, in messages: "angle θ°" or "length ℓ mm of leg d (angle θ°)"
-        let what = |i: usize| match (&pp.motion, driven) {
-            (Motion::Driven { lengths, .. }, Some(leg)) => PoseSpec::Driven {
-                length: lengths[i],
-                leg,
-                radians: angles[i],
-            },
-            _ => PoseSpec::Angle { radians: angles[i] },
-        };
-        let degrees: Vec<f64> = angles.iter().map(|t| t.to_degrees()).collect();
-        if let Some(i) = angles.iter().position(|t| !t.is_finite()) {
-            return Err(ModelError::invalid(
-                pose_key(i),
-                KeyProblem::AngleNotFinite { value: angles[i] },
-            ));
-        }
-        match pose_angle_problem(&degrees) {
-            None => {}
-            Some((i, PoseAngleProblem::Home)) => {
-                return Err(ModelError::invalid(
-                    pose_key(i),
-                    KeyProblem::PoseAtHome {
-                        pose: what(i),
-                        tolerance: MIN_ANGLE_SEPARATION_DEG,
-                    },
-                ));
-            }
-            Some((i, PoseAngleProblem::Repeats(j))) => {
-                return Err(ModelError::invalid(
-                    pose_key(i),
-                    KeyProblem::PoseRepeats {
-                        pose: what(i),
-                        other_key: pose_key(j),
-                        tolerance: MIN_ANGLE_SEPARATION_DEG,
-                    },
-                ));
-            }
-        }
+    for (block, pp) in protocol.pairs.iter().enumerate() {
+        let pose = PoseKeys::new(block, pp);
+        let angles = checked_angles(g, pp, &pose)?;
         let mut poses = Vec::with_capacity(angles.len());
         for (i, &theta) in angles.iter().enumerate() {
-            if !theta.is_finite() {
-                return Err(ModelError::invalid(
-                    pose_key(i),
-                    KeyProblem::AngleNotFinite { value: theta },
-                ));
-            }
-            let exact = g.pair_leg_lengths(pp.pair, theta);
-            if let Some([min, max]) = g.stroke() {
-                for leg in pp.pair.free_legs() {
-                    let length = exact[leg.index()];
-                    if length < min || length > max {
-                        return Err(ModelError::invalid(
-                            pose_key(i),
-                            KeyProblem::OutsideStroke {
-                                degrees: theta.to_degrees(),
-                                leg,
-                                length,
-                                min,
-                                max,
-                            },
-                        ));
-                    }
-                }
-            }
+            let exact = exact_pose_lengths(g, pp.pair, theta, &pose.key(i))?;
             let mut row = home;
             for leg in pp.pair.free_legs() {
                 let j = leg.index();
@@ -244,7 +159,7 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
         }
         pairs.push(PairMeasurements {
             pair: pp.pair,
-            driven,
+            driven: pose.driven,
             poses,
         });
         all_angles.push(angles);
@@ -257,6 +172,134 @@ pub fn simulate(g: &Geometry, protocol: &Protocol) -> Result<Simulation, ModelEr
         },
         angles: all_angles,
     })
+}
+
+/// A noise parameter must be finite, ≥ 0 and at most [`MAX_LENGTH_MM`].
+fn check_noise(noise: Noise) -> Result<(), ModelError> {
+    let parameter = match noise {
+        Noise::None => 0.0,
+        Noise::Uniform { amplitude } => amplitude,
+        Noise::Gaussian { sigma } => sigma,
+    };
+    if !(parameter.is_finite() && (0.0..=MAX_LENGTH_MM).contains(&parameter)) {
+        return Err(ModelError::AbsurdNoise {
+            value: parameter,
+            max: MAX_LENGTH_MM,
+        });
+    }
+    Ok(())
+}
+
+/// What a leg records: its length (zero subtracted), or its length less its offset.
+fn recorded_zero(g: &Geometry, record: Record) -> Result<(Quantity, [f64; 6]), ModelError> {
+    match record {
+        Record::Lengths => Ok((Quantity::Length, [0.0; 6])),
+        Record::Readings => Ok((
+            Quantity::Reading,
+            g.offsets().ok_or_else(|| ModelError::NoOffsets {
+                robot: g.name().to_string(),
+            })?,
+        )),
+    }
+}
+
+/// The protocol keys of one pair block's poses, for messages.
+struct PoseKeys {
+    block: usize,
+    /// `"angles"` or `"lengths"`: the list a pose is an entry of.
+    list: &'static str,
+    driven: Option<crate::Leg>,
+}
+
+impl PoseKeys {
+    fn new(block: usize, pp: &crate::ProtocolPair) -> Self {
+        let (list, driven) = match &pp.motion {
+            Motion::Driven { leg, .. } => ("lengths", Some(*leg)),
+            Motion::Angles(_) => ("angles", None),
+        };
+        PoseKeys {
+            block,
+            list,
+            driven,
+        }
+    }
+    fn key(&self, i: usize) -> String {
+        format!("pair[{}].{}[{i}]", self.block, self.list)
+    }
+}
+
+/// The angles of one pair block, refused when one is not finite, at home, or repeats an earlier
+/// pose of the block (the measurement file would be refused).
+fn checked_angles(
+    g: &Geometry,
+    pp: &crate::ProtocolPair,
+    keys: &PoseKeys,
+) -> Result<Vec<f64>, ModelError> {
+    let angles = resolve_angles(g, pp.pair, &pp.motion).map_err(|(i, e)| e.at_key(keys.key(i)))?;
+    // what a pose is, in messages: "angle θ°" or "length ℓ mm of leg d (angle θ°)"
+    let what = |i: usize| match (&pp.motion, keys.driven) {
+        (Motion::Driven { lengths, .. }, Some(leg)) => PoseSpec::Driven {
+            length: lengths[i],
+            leg,
+            radians: angles[i],
+        },
+        _ => PoseSpec::Angle { radians: angles[i] },
+    };
+    if let Some(i) = angles.iter().position(|t| !t.is_finite()) {
+        return Err(ModelError::invalid(
+            keys.key(i),
+            KeyProblem::AngleNotFinite { value: angles[i] },
+        ));
+    }
+    let degrees: Vec<f64> = angles.iter().map(|t| t.to_degrees()).collect();
+    let problem = match pose_angle_problem(&degrees) {
+        None => return Ok(angles),
+        Some((i, PoseAngleProblem::Home)) => (
+            i,
+            KeyProblem::PoseAtHome {
+                pose: what(i),
+                tolerance: MIN_ANGLE_SEPARATION_DEG,
+            },
+        ),
+        Some((i, PoseAngleProblem::Repeats(j))) => (
+            i,
+            KeyProblem::PoseRepeats {
+                pose: what(i),
+                other_key: keys.key(j),
+                tolerance: MIN_ANGLE_SEPARATION_DEG,
+            },
+        ),
+    };
+    Err(ModelError::invalid(keys.key(problem.0), problem.1))
+}
+
+/// The exact leg lengths at angle `theta` of `pair`, refused (at `key`) when a free leg leaves the
+/// geometry's stroke.
+fn exact_pose_lengths(
+    g: &Geometry,
+    pair: crate::ClampedPair,
+    theta: f64,
+    key: &str,
+) -> Result<[f64; 6], ModelError> {
+    let exact = g.pair_leg_lengths(pair, theta);
+    if let Some([min, max]) = g.stroke() {
+        for leg in pair.free_legs() {
+            let length = exact[leg.index()];
+            if length < min || length > max {
+                return Err(ModelError::invalid(
+                    key,
+                    KeyProblem::OutsideStroke {
+                        degrees: theta.to_degrees(),
+                        leg,
+                        length,
+                        min,
+                        max,
+                    },
+                ));
+            }
+        }
+    }
+    Ok(exact)
 }
 
 #[cfg(test)]

@@ -135,101 +135,151 @@ fn parse_measurements_unchecked(
     let raw: RawMeasurements = toml::from_str(text).map_err(|e| syntax(e, text))?;
     let warnings = unknown_keys(text, MEASUREMENT_KEYS)?;
     check_units(&raw.units)?;
-    let quantity = match raw.quantity.as_deref() {
-        None | Some("length") => Quantity::Length,
-        Some("reading") => Quantity::Reading,
-        Some(other) => {
-            return Err(invalid(
-                "quantity",
-                KeyProblem::UnknownValue {
-                    value: other.to_string(),
-                    expected: "\"length\" or \"reading\"",
-                },
-            ));
-        }
-    };
-    let (what, check): (&'static str, Check) = match quantity {
-        Quantity::Length => ("leg lengths (legs 1..6)", measured_length),
-        Quantity::Reading => ("sensor readings (legs 1..6)", reading),
-    };
-    let home = six_values(
+    let values = Values::of(parse_quantity(raw.quantity.as_deref())?);
+    let home = values.six(
         "home",
         raw.home
             .as_deref()
             .ok_or_else(|| ModelError::missing("home"))?,
-        what,
-        check,
     )?;
     let mut pairs = Vec::new();
     for (key, pair, rp) in pair_blocks(&raw.pair, |p| p.clamped.as_deref())? {
-        let driven = rp
-            .driven
-            .map(|d| driven_leg(&format!("{key}.driven"), d, pair))
-            .transpose()?;
-        let raw_poses = rp
-            .poses
-            .as_ref()
-            .ok_or_else(|| ModelError::missing(format!("{key}.poses")))?;
-        if raw_poses.is_empty() {
-            return Err(invalid(
-                format!("{key}.poses"),
-                KeyProblem::Empty { what: "poses" },
-            ));
-        }
-        let free = pair.free_legs();
-        let same = |x: &[f64; 6], y: &[f64; 6]| {
-            free.iter()
-                .all(|l| (x[l.index()] - y[l.index()]).abs() <= opts.identical_tolerance)
-        };
-        let mut poses: Vec<[f64; 6]> = Vec::with_capacity(raw_poses.len());
-        for (i, row) in raw_poses.iter().enumerate() {
-            let pkey = format!("{key}.poses[{i}]");
-            let l = six_values(&pkey, row, what, check)?;
-            for c in pair.legs() {
-                let (value, home) = (l[c.index()], home[c.index()]);
-                let slip = (value - home).abs();
-                if slip > opts.clamp_tolerance {
-                    return Err(invalid(
-                        format!("{pkey}[{}]", c.index()),
-                        KeyProblem::ClampSlipped {
-                            leg: c,
-                            value,
-                            home,
-                            slip,
-                            tolerance: opts.clamp_tolerance,
-                        },
-                    ));
-                }
-            }
-            if same(&l, &home) {
-                return Err(invalid(pkey, KeyProblem::PoseRepeatsHome));
-            }
-            poses.push(l);
-        }
-        let free_values: Vec<[f64; 4]> = poses
-            .iter()
-            .map(|l| free.map(|leg| l[leg.index()]))
-            .collect();
-        if let Some((later, other)) = first_repeat(&free_values, opts.identical_tolerance, None) {
-            return Err(invalid(
-                format!("{key}.poses[{later}]"),
-                KeyProblem::PoseRepeatsPose { other },
-            ));
-        }
-        pairs.push(PairMeasurements {
-            pair,
-            driven,
-            poses,
-        });
+        pairs.push(parse_pair_block(&key, pair, rp, &home, &values, opts)?);
     }
     Ok(Parsed {
         value: Measurements {
-            quantity,
+            quantity: values.quantity,
             home,
             pairs,
         },
         warnings,
     })
+}
+
+/// The key `quantity`: `"length"` (the default) or `"reading"`.
+fn parse_quantity(value: Option<&str>) -> Result<Quantity, ModelError> {
+    match value {
+        None | Some("length") => Ok(Quantity::Length),
+        Some("reading") => Ok(Quantity::Reading),
+        Some(other) => Err(invalid(
+            "quantity",
+            KeyProblem::UnknownValue {
+                value: other.to_string(),
+                expected: "\"length\" or \"reading\"",
+            },
+        )),
+    }
+}
+
+/// How the six values of a row are read: what they are, and the check of each.
+struct Values {
+    quantity: Quantity,
+    what: &'static str,
+    check: Check,
+}
+
+impl Values {
+    fn of(quantity: Quantity) -> Self {
+        let (what, check): (&'static str, Check) = match quantity {
+            Quantity::Length => ("leg lengths (legs 1..6)", measured_length),
+            Quantity::Reading => ("sensor readings (legs 1..6)", reading),
+        };
+        Values {
+            quantity,
+            what,
+            check,
+        }
+    }
+    fn six(&self, key: &str, row: &[f64]) -> Result<[f64; 6], ModelError> {
+        six_values(key, row, self.what, self.check)
+    }
+}
+
+/// One `[[pair]]` block: its driven leg and poses, each pose checked against home (clamped legs
+/// within [`ParseOptions::clamp_tolerance`], free legs not all at home) and against the earlier
+/// poses of the block.
+fn parse_pair_block(
+    key: &str,
+    pair: ClampedPair,
+    rp: &RawPair,
+    home: &[f64; 6],
+    values: &Values,
+    opts: &ParseOptions,
+) -> Result<PairMeasurements, ModelError> {
+    let driven = rp
+        .driven
+        .map(|d| driven_leg(&format!("{key}.driven"), d, pair))
+        .transpose()?;
+    let raw_poses = rp
+        .poses
+        .as_ref()
+        .ok_or_else(|| ModelError::missing(format!("{key}.poses")))?;
+    if raw_poses.is_empty() {
+        return Err(invalid(
+            format!("{key}.poses"),
+            KeyProblem::Empty { what: "poses" },
+        ));
+    }
+    let free = pair.free_legs();
+    let poses = raw_poses
+        .iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let pkey = format!("{key}.poses[{i}]");
+            let l = values.six(&pkey, row)?;
+            check_clamped(&pkey, pair, &l, home, opts.clamp_tolerance)?;
+            let at_home = free
+                .iter()
+                .all(|leg| (l[leg.index()] - home[leg.index()]).abs() <= opts.identical_tolerance);
+            if at_home {
+                return Err(invalid(pkey, KeyProblem::PoseRepeatsHome));
+            }
+            Ok(l)
+        })
+        .collect::<Result<Vec<[f64; 6]>, ModelError>>()?;
+    let free_values: Vec<[f64; 4]> = poses
+        .iter()
+        .map(|l| free.map(|leg| l[leg.index()]))
+        .collect();
+    if let Some((later, other)) = first_repeat(&free_values, opts.identical_tolerance, None) {
+        return Err(invalid(
+            format!("{key}.poses[{later}]"),
+            KeyProblem::PoseRepeatsPose { other },
+        ));
+    }
+    Ok(PairMeasurements {
+        pair,
+        driven,
+        poses,
+    })
+}
+
+/// A clamped leg's value at a pose (`row`, key `pkey`) may differ from home by at most
+/// `tolerance`: more means the clamp slipped.
+fn check_clamped(
+    pkey: &str,
+    pair: ClampedPair,
+    row: &[f64; 6],
+    home: &[f64; 6],
+    tolerance: f64,
+) -> Result<(), ModelError> {
+    for c in pair.legs() {
+        let (value, home) = (row[c.index()], home[c.index()]);
+        let slip = (value - home).abs();
+        if slip > tolerance {
+            return Err(invalid(
+                format!("{pkey}[{}]", c.index()),
+                KeyProblem::ClampSlipped {
+                    leg: c,
+                    value,
+                    home,
+                    slip,
+                    tolerance,
+                },
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A recorded length: as [`length`], but a value ≤ 0 hints at sensor readings without
