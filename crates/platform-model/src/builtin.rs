@@ -38,6 +38,45 @@ pub const BUILTINS: &[Builtin] = &[
     },
 ];
 
+/// The list of the built-in robots as `robots --json` prints it (docs/formats.md).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BuiltinList {
+    /// One entry per built-in robot, in [`BUILTINS`] order.
+    pub robots: Vec<BuiltinEntry>,
+}
+
+/// One built-in robot of a [`BuiltinList`].
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct BuiltinEntry {
+    /// Its name.
+    pub name: &'static str,
+    /// `builtin:NAME`, usable wherever a robot file is expected.
+    pub spec: String,
+    /// What it is.
+    pub description: &'static str,
+}
+
+impl BuiltinList {
+    /// Every built-in robot.
+    ///
+    /// ```
+    /// let list = platform_model::BuiltinList::all();
+    /// assert_eq!(list.robots[0].spec, "builtin:nategh-agheli-2009");
+    /// ```
+    pub fn all() -> Self {
+        BuiltinList {
+            robots: BUILTINS
+                .iter()
+                .map(|b| BuiltinEntry {
+                    name: b.name,
+                    spec: format!("builtin:{}", b.name),
+                    description: b.description,
+                })
+                .collect(),
+        }
+    }
+}
+
 /// Loads a built-in robot by name.
 ///
 /// ```

@@ -27,7 +27,7 @@
 //!
 //! **Home frame.** Origin b₁, +x towards b₂, b₃ in the xy-plane with y > 0 ([`HomeFrame`]); leg
 //! lengths do not depend on the frame, and in this frame the 27 calibrated numbers are a₂..a₆,
-//! x₂, x₃, y₃, b₄..b₆.
+//! x₂, x₃, y₃, b₄..b₆. Two robots compare in shape in their home frames ([`ShapeDifference`]).
 //!
 //! ## Example
 //!
@@ -54,7 +54,8 @@
 //!
 //! - `nalgebra`: small fixed-size vectors and matrices (3-vectors, 3×3 rotations).
 //! - `serde` + `toml`: the robot, measurement and protocol files (and `Serialize` for the small
-//!   types a report shows: legs, leg sets, quantities).
+//!   types a report shows: legs, leg sets, quantities; and the reports of this crate's own
+//!   results, [`ShapeDifferenceReport`] and [`BuiltinList`]).
 //! - `rand`, `rand_chacha`, `rand_distr`: seeded, portable, reproducible measurement noise
 //!   (ChaCha8 gives the same stream on every platform).
 //! - `thiserror`: the typed [`ModelError`].
@@ -62,6 +63,7 @@
 #![deny(missing_docs)]
 
 mod builtin;
+mod compare;
 mod error;
 pub mod files;
 #[cfg(feature = "proptest-support")]
@@ -77,7 +79,8 @@ mod simulate;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 
-pub use builtin::{BUILTINS, Builtin, SymmetricHexapod, builtin};
+pub use builtin::{BUILTINS, Builtin, BuiltinEntry, BuiltinList, SymmetricHexapod, builtin};
+pub use compare::{ShapeDifference, ShapeDifferenceReport, Side};
 pub use error::{KeyProblem, ModelError, PoseSpec};
 pub use files::measurements::{
     Measurements, PairMeasurements, Quantity, parse_measurements, write_measurements,
