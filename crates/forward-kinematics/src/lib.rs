@@ -65,6 +65,10 @@
 //! pose), with a report (iterations, residual, conditioning) and typed errors when it does not
 //! converge or the pose is near a singularity.
 //!
+//! **Pose accuracy** ([`accuracy`]): where the true robot goes when a model of it commands a
+//! grid of poses — both FKs above at work ([`accuracy::reach`]: tracking, the full solve as
+//! fall-back), each model first aligned onto the truth by Kabsch.
+//!
 //! ## Example
 //!
 //! ```
@@ -111,16 +115,19 @@
 //! - `nalgebra`: 3×3 and 6×6 linear algebra of the pose Newton.
 //! - `num-complex`: complex roots.
 //! - `thiserror`: the typed [`FkError`].
+//! - `serde`: the reports ([`report`], [`accuracy::AccuracyReport`]: what `--json` prints).
 //!
 //! The 8×8 complex solves of the tracker and of the refinement are a hand-written partially
 //! pivoted elimination on stack arrays (no allocation in the inner loop).
 #![deny(missing_docs)]
 
+pub mod accuracy;
 mod elimination;
 mod error;
 mod newton;
 mod quat;
 mod reference;
+pub mod report;
 mod solve;
 mod start;
 mod start_data;
