@@ -68,7 +68,8 @@
 //! refused calibration for its report) and its [`Calibration`] of ranked [`Candidate`]s, [`plan`] and its [`Plan`], their options and errors. The stages are modules of
 //! their own ([`stage1`], [`stage2`], [`stage3`], on the equations of [`model`]), as are the
 //! outlier and residual tests ([`diagnosis`]), the user frames and the rigid alignment
-//! ([`frames`]) and the Monte-Carlo helpers ([`montecarlo`]).
+//! ([`frames`]) and the Monte-Carlo studies ([`montecarlo`]). What a front end prints or
+//! renders of these results — the `--json` schemas — are the types of [`report`].
 //!
 //! ## Dependencies
 //!
@@ -78,7 +79,8 @@
 //! - `levenberg-marquardt`: the MINPACK-style trust-region LM of stage 2, and the dense reference
 //!   that stage 3's structured LM ([`stage3::refine`], a Schur complement of the angle block, 5–6× faster on
 //!   this problem) is tested against ([`stage3::refine_dense`]).
-//! - `num-complex`: complex roots; `serde`: serialisable kinds; `thiserror`: [`SolveError`].
+//! - `num-complex`: complex roots; `serde`: the reports ([`report`], serialisable kinds);
+//!   `thiserror`: [`SolveError`].
 //! - `rand`, `rand_chacha`: the seeded robots near the nominal on which [`plan`] checks that a
 //!   plan runs (ChaCha8: the same robots on every platform).
 //! - `statrs`: the quantiles of the normal, Student-t and χ² distributions of the outlier and
@@ -94,6 +96,7 @@ pub mod frames;
 pub mod model;
 pub mod montecarlo;
 mod plan;
+pub mod report;
 pub mod stage1;
 pub mod stage2;
 pub mod stage3;
