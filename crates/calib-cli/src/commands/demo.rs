@@ -167,7 +167,9 @@ fn monte_carlo(
 fn one_run(truth: &Geometry, nominal: &Geometry, p: &Protocol) -> Result<Errors, CliError> {
     let o = trial(truth, nominal, p, &CalibrationOptions::default());
     match &o.failure {
-        Some(f) => Err(CliError::NoSolution { reason: f.clone() }),
+        Some(f) => Err(CliError::NoSolution {
+            reason: f.to_string(),
+        }),
         None => Ok(Errors::of(&o)),
     }
 }

@@ -293,7 +293,10 @@ pub fn csv(levels: &[Level]) -> String {
                     format!("\"{}\"", f.replace('"', "\"\"").replace(['\r', '\n'], " "))
                 })
             };
-            let (failure, refused) = (quoted(&o.failure), quoted(&o.refused));
+            let (failure, refused) = (
+                quoted(&o.failure.as_ref().map(|f| f.to_string())),
+                quoted(&o.refused.as_ref().map(|f| f.to_string())),
+            );
             text += &format!(
                 "{:?},{sigma:?},{},{:?},{:?},{:?},{:?},{},{failure},{refused}\n",
                 level.amplitude,
