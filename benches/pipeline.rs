@@ -21,7 +21,7 @@
 //!   spread over −65°..65° (noisy): stage 3 and the diagnosis are linear in the poses;
 //! - `pipeline/reject_outliers`: the noisy paper session with one reading 0.05 mm off, calibrated
 //!   with `reject_outliers` (two calibrations: with and without the reading);
-//! - `report/{text,json}`: the text report and the `--json` of the noisy paper calibration.
+//! - `report/json`: the `--json` report of the noisy paper calibration.
 //!
 //! Run with
 //!
@@ -292,36 +292,21 @@ fn benches(c: &mut Criterion) {
     });
     g.finish();
 
-    // the reports of one (noisy) calibration: the text report and `--json`, every candidate
-    // with its standard deviations
+    // the report of one (noisy) calibration: its `--json`, every candidate with its standard
+    // deviations (the text report is the CLI's own: timed as a whole command in
+    // docs/performance.md)
     let cal = calibrate(&fx.nominal, &fx.noisy, &opts).unwrap();
     let user = cal.best_in_user_frames(&fx.nominal, "bench").unwrap();
-    let config = calib_cli::commands::calibrate::Config {
-        nominal: calib_cli::input::RobotSpec::new("builtin:nategh-agheli-2009"),
-        measurements: "bench.toml".into(),
-        json: false,
-        output: None,
-        parse: Default::default(),
-        options: opts.clone(),
-        show: 5,
-    };
     let mut g = c.benchmark_group("report");
     g.sample_size(20);
-    g.bench_function("text", |b| {
-        b.iter(|| {
-            let mut out = Vec::with_capacity(1 << 14);
-            calib_cli::commands::calibrate::write_report(&config, &fx.noisy, &cal, &mut out)
-                .unwrap();
-            out
-        })
-    });
     g.bench_function("json", |b| {
         b.iter(|| {
-            calib_cli::json::to_text(&calib_cli::json::CalibrationReport::new(
+            serde_json::to_string_pretty(&calib_solver::report::CalibrationReport::new(
                 black_box(&cal),
                 Some(&user),
                 None,
             ))
+            .unwrap()
         })
     });
     g.finish();

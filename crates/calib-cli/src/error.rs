@@ -1,5 +1,6 @@
-//! The errors of the command-line tool and their exit statuses (`shared/design/formats.md`):
-//! 1 when valid input has no solution, 2 for invalid usage or invalid input.
+//! The errors of the command-line tool and their exit statuses (docs/formats.md): 1 when valid
+//! input has no solution, 2 for invalid usage or invalid input. The libraries' typed errors
+//! become one of these with the file, key or flag they are about.
 
 use std::io;
 
@@ -115,7 +116,11 @@ impl CliError {
 
     /// A solver error, blamed on the file it is about: the nominal for a degenerate nominal, the
     /// measurements otherwise.
-    pub fn solve(nominal: &str, measurements: &str, source: calib_solver::SolveError) -> Self {
+    pub(crate) fn solve(
+        nominal: &str,
+        measurements: &str,
+        source: calib_solver::SolveError,
+    ) -> Self {
         let path = match source {
             calib_solver::SolveError::Nominal(_) => nominal,
             _ => measurements,
@@ -128,10 +133,25 @@ impl CliError {
     }
 
     /// An input error for `path`.
-    pub fn input(path: impl Into<String>, source: ModelError) -> Self {
+    pub(crate) fn input(path: impl Into<String>, source: ModelError) -> Self {
         CliError::Input {
             path: path.into(),
             source,
+        }
+    }
+
+    /// Valid input without a result: the library's reason, as it says it.
+    pub(crate) fn no_solution(reason: &dyn std::fmt::Display) -> Self {
+        CliError::NoSolution {
+            reason: reason.to_string(),
+        }
+    }
+
+    /// A plot for `path` that could not be drawn.
+    pub(crate) fn plot(path: &std::path::Path, e: &dyn std::fmt::Display) -> Self {
+        CliError::Write {
+            path: path.display().to_string(),
+            source: io::Error::other(e.to_string()),
         }
     }
 }

@@ -11,16 +11,16 @@ use crate::error::CliError;
 
 /// Where a robot comes from: `builtin:NAME` or a file.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct RobotSpec(String);
+pub(crate) struct RobotSpec(String);
 
 impl RobotSpec {
     /// The spec as the user wrote it.
-    pub fn new(spec: impl Into<String>) -> Self {
+    pub(crate) fn new(spec: impl Into<String>) -> Self {
         RobotSpec(spec.into())
     }
 
     /// The file this robot is read from, or `None` for a built-in.
-    pub fn path(&self) -> Option<&Path> {
+    pub(crate) fn path(&self) -> Option<&Path> {
         match self.0.strip_prefix("builtin:") {
             Some(_) => None,
             None => Some(Path::new(&self.0)),
@@ -28,7 +28,7 @@ impl RobotSpec {
     }
 
     /// Loads and validates the robot (unknown keys of a file are reported on stderr).
-    pub fn load(&self) -> Result<Geometry, CliError> {
+    pub(crate) fn load(&self) -> Result<Geometry, CliError> {
         match self.path() {
             None => platform_model::load_robot(&self.0)
                 .map(|p| p.value)
@@ -50,7 +50,7 @@ impl std::fmt::Display for RobotSpec {
 }
 
 /// The text of an input file.
-pub fn read_text(path: &Path) -> Result<String, CliError> {
+pub(crate) fn read_text(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| {
         let shown = path.display().to_string();
         CliError::input(
@@ -63,16 +63,21 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
     })
 }
 
-/// Prints warnings about an input file on stderr (the one place the tool writes there besides
-/// its error message: warnings must not mix with a report or JSON on stdout).
+/// Prints warnings about an input file on stderr.
 fn warn(file: &str, warnings: &[FileWarning]) {
     for w in warnings {
-        eprintln!("gough-calib: warning: {file}: {w}");
+        warn_about(&format!("{file}: {w}"));
     }
 }
 
+/// Prints a warning about the input on stderr (the one place the tool writes there besides its
+/// error message: warnings must not mix with a report or JSON on stdout).
+pub(crate) fn warn_about(warning: &str) {
+    eprintln!("gough-calib: warning: {warning}");
+}
+
 /// Reads and validates a protocol file.
-pub fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
+pub(crate) fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
     let shown = path.display().to_string();
     let parsed = parse_protocol(&read_text(path)?, &ParseOptions::default())
         .map_err(|e| CliError::input(&shown, e))?;
@@ -81,7 +86,10 @@ pub fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
 }
 
 /// Reads and validates a measurement file.
-pub fn load_measurements(path: &Path, opts: &ParseOptions) -> Result<Measurements, CliError> {
+pub(crate) fn load_measurements(
+    path: &Path,
+    opts: &ParseOptions,
+) -> Result<Measurements, CliError> {
     let shown = path.display().to_string();
     let parsed =
         parse_measurements(&read_text(path)?, opts).map_err(|e| CliError::input(&shown, e))?;
@@ -90,7 +98,10 @@ pub fn load_measurements(path: &Path, opts: &ParseOptions) -> Result<Measurement
 }
 
 /// The input files among `robots` and `paths`, for [`crate::output::ensure_not_input`].
-pub fn input_files<'a>(robots: &'a [&'a RobotSpec], paths: &'a [&'a PathBuf]) -> Vec<&'a Path> {
+pub(crate) fn input_files<'a>(
+    robots: &'a [&'a RobotSpec],
+    paths: &'a [&'a PathBuf],
+) -> Vec<&'a Path> {
     robots
         .iter()
         .filter_map(|r| r.path())

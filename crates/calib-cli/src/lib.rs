@@ -1,18 +1,22 @@
-//! The `gough-calib` command-line tool as a library: [`run_with`] parses a command line, runs it
-//! and writes its report to a given writer, so that the binary stays a thin wrapper and tests can
-//! capture the output. Nothing here prints to the terminal on its own.
+//! The `gough-calib` command-line tool: [`run_with`] parses a command line, runs it and writes
+//! its report to a given writer, so that the binary stays a thin wrapper and tests can capture
+//! the output; [`CliError`] says why a command failed and with which exit status. Nothing else is
+//! public: the computations are the libraries' (`platform-model`, `calib-solver`,
+//! `forward-kinematics`), and this crate only parses, calls and prints.
 //!
-//! Layout: [`args`] (raw clap arguments and the subcommand enum), [`commands`] (one module per
-//! subcommand), [`input`] (reading files and `builtin:NAME`), [`json`] (the schema of every
-//! `--json` output), [`output`] (atomic output files
-//! that never overwrite an input), [`error`] (messages and exit statuses).
+//! Layout: `args` (raw clap arguments and the subcommand enum), `commands` (one module per
+//! subcommand, each of the shape of `commands::Command`: raw arguments → checked configuration →
+//! one library call → a report value → its renderers → output files), `render` (JSON and SVG
+//! plots), `input` (reading files and `builtin:NAME`), `output` (atomic output files that never
+//! overwrite an input), `error` (messages and exit statuses). docs/architecture.md says where a
+//! new command, report or renderer goes.
 
-pub mod args;
-pub mod commands;
-pub mod error;
-pub mod input;
-pub mod json;
-pub mod output;
+mod args;
+mod commands;
+mod error;
+mod input;
+mod output;
+mod render;
 
 use std::ffi::OsString;
 use std::io::{self, Write};

@@ -14,7 +14,7 @@ use crate::error::CliError;
 /// Refuses an output path that designates one of the input files (after resolving `.`, `..` and
 /// symbolic links). Inputs that do not exist as files (e.g. `builtin:NAME`) cannot be overwritten
 /// and are skipped.
-pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+pub(crate) fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), CliError> {
     // checked before any work, so that a long run does not end on a path it cannot write
     let real = target(output)?;
     existing_dir(output, &real)?;
@@ -94,14 +94,14 @@ fn existing_dir<'a>(path: &Path, real: &'a Path) -> Result<&'a Path, CliError> {
 }
 
 /// Whether two output paths designate the same file (after resolving `.`, `..` and links).
-pub fn same_file(a: &Path, b: &Path) -> bool {
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
     a == b || matches!((resolve(a), resolve(b)), (Some(x), Some(y)) if x == y)
 }
 
 /// Writes `contents` to `path` atomically: the target is either untouched or holds all of
 /// `contents`. An existing target keeps its permissions; a new one is created `rw-r--r--` on Unix.
 /// Only a regular file or a new path is written (see the module documentation).
-pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
+pub(crate) fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     let err = |source| CliError::Write {
         path: path.display().to_string(),
         source,

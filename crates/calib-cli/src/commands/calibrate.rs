@@ -1,42 +1,70 @@
 //! `gough-calib calibrate`: the calibrated attachment points, their uncertainty, and every
-//! alternative that fits the data.
+//! alternative that fits the data ([`calib_solver::calibrate_unchecked`]); the report of a refused
+//! calibration says why, and nothing is written.
 
-use std::io::Write;
+use std::io::{self, Write};
 use std::path::PathBuf;
 
 use calib_solver::diagnosis::{SigmaSource, Suspect};
+use calib_solver::report::{CalibrationReport, origin_text};
 use calib_solver::{Calibration, CalibrationOptions, Candidate, SolveError, calibrate_unchecked};
 use nalgebra::Vector3;
 use platform_model::{Geometry, Leg, Measurements, ParseOptions, Quantity, write_robot};
 
+use super::{Command, OutputFile};
 use crate::args::CalibrateArgs;
 use crate::error::CliError;
 use crate::input::{self, RobotSpec};
-use crate::json::{self, CalibrationReport, origin_text};
 use crate::output;
+use crate::render;
 
 /// A checked `calibrate` invocation.
 #[derive(Debug, Clone)]
-pub struct Config {
+pub(crate) struct Config {
     /// The nominal (design) robot.
-    pub nominal: RobotSpec,
+    nominal: RobotSpec,
     /// The measurement file.
-    pub measurements: PathBuf,
+    measurements: PathBuf,
     /// JSON instead of the human report.
-    pub json: bool,
+    json: bool,
     /// Where to write the best candidate as a robot file.
-    pub output: Option<PathBuf>,
+    output: Option<PathBuf>,
     /// Measurement-file checks.
-    pub parse: ParseOptions,
+    parse: ParseOptions,
     /// Solver options.
-    pub options: CalibrationOptions,
+    options: CalibrationOptions,
     /// How many alternatives the human report lists.
-    pub show: usize,
+    show: usize,
 }
 
-impl Config {
-    /// Validates the arguments.
-    pub fn from_args(args: &CalibrateArgs) -> Result<Self, CliError> {
+/// A calibration, kept even when its best candidate must not be used, and what it was made from.
+#[derive(Debug)]
+pub(crate) struct Report {
+    nominal: Geometry,
+    measurements: Measurements,
+    calibration: Calibration,
+    /// The best candidate in the nominal's frames, or why it cannot be put there.
+    user: Result<Geometry, String>,
+    /// The solver's verdict on the best candidate ([`Calibration::check`]).
+    verdict: Result<(), SolveError>,
+}
+
+impl Report {
+    /// Why the best candidate must not be used: the solver's refusal, or the frames.
+    fn refusal(&self) -> Option<String> {
+        match (&self.verdict, &self.user) {
+            (Err(e), _) => Some(e.to_string()),
+            (Ok(()), Err(reason)) => Some(reason.clone()),
+            (Ok(()), Ok(_)) => None,
+        }
+    }
+}
+
+impl Command for Config {
+    type Args = CalibrateArgs;
+    type Report = Report;
+
+    fn from_args(args: &CalibrateArgs) -> Result<Self, CliError> {
         let nominal = RobotSpec::new(&args.nominal);
         if let Some(o) = &args.output {
             output::ensure_not_input(o, &input::input_files(&[&nominal], &[&args.measurements]))?;
@@ -96,17 +124,71 @@ impl Config {
             show: args.show,
         })
     }
-}
 
-/// Reads the inputs and calibrates. The calibration is returned even when its best candidate
-/// must not be used ([`Calibration::check`]), so that the report can show why.
-pub fn solve(config: &Config) -> Result<(Geometry, Measurements, Calibration), CliError> {
-    let nominal = config.nominal.load()?;
-    let m = input::load_measurements(&config.measurements, &config.parse)?;
-    let path = config.measurements.display().to_string();
-    let cal = calibrate_unchecked(&nominal, &m, &config.options)
-        .map_err(|e| CliError::solve(&config.nominal.to_string(), &path, e))?;
-    Ok((nominal, m, cal))
+    fn compute(&self) -> Result<Report, CliError> {
+        let nominal = self.nominal.load()?;
+        let measurements = input::load_measurements(&self.measurements, &self.parse)?;
+        let path = self.measurements.display().to_string();
+        let calibration = calibrate_unchecked(&nominal, &measurements, &self.options)
+            .map_err(|e| CliError::solve(&self.nominal.to_string(), &path, e))?;
+        let name = format!("{}-calibrated", nominal.name());
+        // a best candidate that cannot be put in the nominal's frames (e.g. an absurd offset) is
+        // a refusal like the solver's own: reported in full, never written
+        let user = calibration
+            .best_in_user_frames(&nominal, &name)
+            .map_err(|e| {
+                format!("the best candidate cannot be expressed in the nominal's frames: {e}")
+            });
+        let verdict = calibration.check();
+        Ok(Report {
+            nominal,
+            measurements,
+            calibration,
+            user,
+            verdict,
+        })
+    }
+
+    fn print(&self, r: &Report, out: &mut dyn Write) -> io::Result<()> {
+        if self.json {
+            let report = CalibrationReport::new(&r.calibration, r.user.as_ref().ok(), r.refusal());
+            return render::json(out, &report);
+        }
+        write_report(self, &r.measurements, &r.calibration, out)?;
+        if let Some(reason) = r.refusal() {
+            writeln!(out, "\nREFUSED: {reason}")?;
+        }
+        Ok(())
+    }
+
+    fn files(&self, r: &Report) -> Result<Vec<OutputFile>, CliError> {
+        let (Some(path), Ok(best_user)) = (&self.output, &r.user) else {
+            return Ok(Vec::new());
+        };
+        let m_path = self.measurements.display().to_string();
+        let text = robot_file(&r.calibration, &r.nominal, best_user, &m_path);
+        Ok(vec![OutputFile {
+            path: path.clone(),
+            contents: text.into_bytes(),
+            note: (!self.json).then(|| {
+                format!(
+                    "\nwrote {} (best candidate in the nominal's frames)",
+                    path.display()
+                )
+            }),
+        }])
+    }
+
+    /// A refused calibration is reported, never written.
+    fn verdict(&self, r: &Report) -> Result<(), CliError> {
+        r.verdict.clone().map_err(|e| refusal(self, e))?;
+        match &r.user {
+            Ok(_) => Ok(()),
+            Err(reason) => Err(CliError::NoSolution {
+                reason: reason.clone(),
+            }),
+        }
+    }
 }
 
 /// Why the calibration is refused, as the CLI error (with the flag that helps, if one does).
@@ -143,14 +225,35 @@ fn images_per_solution(cal: &Calibration) -> usize {
     images / cal.solutions().len().max(1)
 }
 
-/// The human report.
-pub fn write_report(
+fn plural(n: usize, one: &'static str, many: &'static str) -> &'static str {
+    if n == 1 { one } else { many }
+}
+
+/// The human report, section by section.
+fn write_report(
     config: &Config,
     m: &Measurements,
     cal: &Calibration,
     out: &mut dyn Write,
-) -> std::io::Result<()> {
-    let poses = m.n_poses();
+) -> io::Result<()> {
+    write_problem(config, m, cal, out)?;
+    write_stages(cal, out)?;
+    write_candidates(cal, out)?;
+    write_diagnosis(cal, out)?;
+    writeln!(out)?;
+    write_best(cal, out)?;
+    write_points(cal, out)?;
+    writeln!(out)?;
+    write_solutions(cal, config.show, out)
+}
+
+/// What was calibrated from what: the equations and the unknowns.
+fn write_problem(
+    config: &Config,
+    m: &Measurements,
+    cal: &Calibration,
+    out: &mut dyn Write,
+) -> io::Result<()> {
     writeln!(
         out,
         "calibration of {} from {}",
@@ -162,7 +265,7 @@ pub fn write_report(
         out,
         "{} clamped pairs, {} poses: {} {} equations, {} unknowns ({} coordinates{} + {} angles)",
         m.pairs.len(),
-        poses,
+        m.n_poses(),
         cal.model.n_residuals(),
         match m.quantity {
             Quantity::Length => "length",
@@ -175,8 +278,12 @@ pub fn write_report(
         } else {
             String::new()
         },
-        poses
-    )?;
+        m.n_poses()
+    )
+}
+
+/// Stage 1 pair by pair, and the branches of stage 2.
+fn write_stages(cal: &Calibration, out: &mut dyn Write) -> io::Result<()> {
     for s in &cal.stage1 {
         if s.planes.is_empty() {
             let n: usize = s
@@ -214,20 +321,22 @@ pub fn write_report(
             deficient
         )?;
     }
+    Ok(())
+}
+
+/// The warnings, how many candidates there are and how many fit, and σ.
+fn write_candidates(cal: &Calibration, out: &mut dyn Write) -> io::Result<()> {
     for w in &cal.warnings {
         writeln!(out, "warning: {w}")?;
     }
+    let solutions = cal.solutions().len();
     writeln!(
         out,
         "candidates: {} ({} distinct solution{} and {} exact images: mirror z→−z{})",
         cal.candidates.len(),
-        cal.solutions().len(),
-        if cal.solutions().len() == 1 { "" } else { "s" },
-        if cal.solutions().len() == 1 {
-            "its"
-        } else {
-            "their"
-        },
+        solutions,
+        plural(solutions, "", "s"),
+        plural(solutions, "its", "their"),
         if images_per_solution(cal) > 1 {
             ", radial duals"
         } else {
@@ -238,8 +347,8 @@ pub fn write_report(
     writeln!(
         out,
         "{ties} candidate{} within the noise: {alternatives} exact-fit alternative{} to the best, ranked by distance to the nominal",
-        if ties == 1 { " fits" } else { "s fit" },
-        if alternatives == 1 { "" } else { "s" },
+        plural(ties, " fits", "s fit"),
+        plural(alternatives, "", "s"),
     )?;
     writeln!(
         out,
@@ -251,11 +360,12 @@ pub fn write_report(
             "given"
         },
         cal.dof
-    )?;
-    write_diagnosis(cal, out)?;
+    )
+}
+
+/// The best candidate: its fit, distance to the nominal, and the nearest different exact fit.
+fn write_best(cal: &Calibration, out: &mut dyn Write) -> io::Result<()> {
     let best = cal.best();
-    let std = cal.best_std();
-    writeln!(out)?;
     writeln!(
         out,
         "best candidate: rms residual {:.3e} mm, distance to nominal {:.3} mm (RMS {:.3} mm per point, rigidly aligned; {})",
@@ -273,6 +383,13 @@ pub fn write_report(
             alt.rms_distance_to_best
         )?;
     }
+    Ok(())
+}
+
+/// The best candidate's points (and offsets) in the home frame with their σ, and its angles.
+fn write_points(cal: &Calibration, out: &mut dyn Write) -> io::Result<()> {
+    let best = cal.best();
+    let std = cal.best_std();
     writeln!(
         out,
         "home frame (origin b1, x towards b2, b3 in the xy-plane), mm:"
@@ -305,7 +422,7 @@ pub fn write_report(
             fmt_std(&std.platform[j])
         )?;
     }
-    if offsets > 0 {
+    if cal.model.n_offsets() > 0 {
         for leg in Leg::ALL {
             let j = leg.index();
             match (std.offsets[j], best.geometry.offsets) {
@@ -331,7 +448,11 @@ pub fn write_report(
             .collect();
         writeln!(out, "  angles {} (deg): {}", pair.label(), deg.join(" "))?;
     }
-    writeln!(out)?;
+    Ok(())
+}
+
+/// The distinct solutions (up to `2 show`) and the nearest exact images (up to `show`).
+fn write_solutions(cal: &Calibration, show: usize, out: &mut dyn Write) -> io::Result<()> {
     let n_images = images_per_solution(cal);
     if n_images > 1 {
         writeln!(
@@ -349,7 +470,7 @@ pub fn write_report(
         "  {:>4}  {:>11}  {:>12}  {:<7}  origin",
         "rank", "rms (mm)", "to nominal", "fits"
     )?;
-    for &i in cal.solutions().iter().take(2 * config.show.max(1)) {
+    for &i in cal.solutions().iter().take(2 * show.max(1)) {
         let c = &cal.candidates[i];
         writeln!(
             out,
@@ -366,7 +487,7 @@ pub fn write_report(
         .iter()
         .enumerate()
         .filter(|(_, c)| c.ties_best && c.is_image())
-        .take(config.show)
+        .take(show)
         .collect();
     if !images.is_empty() {
         writeln!(out, "nearest exact images:")?;
@@ -393,7 +514,7 @@ fn reading_text(s: &Suspect) -> String {
 }
 
 /// The outlier test, the χ² test and the readings the fit agrees with least.
-fn write_diagnosis(cal: &Calibration, out: &mut dyn Write) -> std::io::Result<()> {
+fn write_diagnosis(cal: &Calibration, out: &mut dyn Write) -> io::Result<()> {
     let d = &cal.diagnosis;
     let t = &d.outlier_test;
     writeln!(
@@ -452,12 +573,7 @@ fn write_diagnosis(cal: &Calibration, out: &mut dyn Write) -> std::io::Result<()
 }
 
 /// The best candidate as a robot file in the nominal's frames.
-pub fn robot_file(
-    cal: &Calibration,
-    nominal: &Geometry,
-    best_user: &Geometry,
-    m_path: &str,
-) -> String {
+fn robot_file(cal: &Calibration, nominal: &Geometry, best_user: &Geometry, m_path: &str) -> String {
     let not_identified = cal.not_identified();
     let mut lines = vec![
         format!(
@@ -490,55 +606,4 @@ pub fn robot_file(
     let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
     let keys: Vec<&str> = not_identified.iter().map(String::as_str).collect();
     write_robot(best_user, &refs, &keys)
-}
-
-/// Runs `calibrate`: the report (or JSON) first, the `-o` file last, so that nothing is written
-/// when the report cannot be.
-pub fn run(args: &CalibrateArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let config = Config::from_args(args)?;
-    let (nominal, m, cal) = solve(&config)?;
-    let name = format!("{}-calibrated", nominal.name());
-    // a best candidate that cannot be put in the nominal's frames (e.g. an absurd offset) is a
-    // refusal like the solver's own: reported in full, never written
-    let user = cal.best_in_user_frames(&nominal, &name).map_err(|e| {
-        format!("the best candidate cannot be expressed in the nominal's frames: {e}")
-    });
-    let verdict = cal.check();
-    let refused: Option<String> = match (&verdict, &user) {
-        (Err(e), _) => Some(e.to_string()),
-        (Ok(()), Err(reason)) => Some(reason.clone()),
-        (Ok(()), Ok(_)) => None,
-    };
-    if config.json {
-        let report = CalibrationReport::new(&cal, user.as_ref().ok(), refused.clone());
-        out.write_all(json::to_text(&report).as_bytes())
-            .map_err(CliError::Stdout)?;
-    } else {
-        write_report(&config, &m, &cal, out).map_err(CliError::Stdout)?;
-        if let Some(r) = &refused {
-            writeln!(out, "\nREFUSED: {r}").map_err(CliError::Stdout)?;
-        }
-    }
-    out.flush().map_err(CliError::Stdout)?;
-    // a refused calibration is reported, never written
-    verdict.map_err(|e| refusal(&config, e))?;
-    let best_user = user.map_err(|reason| CliError::NoSolution { reason })?;
-    if let Some(o) = &config.output {
-        let text = robot_file(
-            &cal,
-            &nominal,
-            &best_user,
-            &config.measurements.display().to_string(),
-        );
-        output::write_atomic(o, text.as_bytes())?;
-        if !config.json {
-            writeln!(
-                out,
-                "\nwrote {} (best candidate in the nominal's frames)",
-                o.display()
-            )
-            .map_err(CliError::Stdout)?;
-        }
-    }
-    Ok(())
 }

@@ -1,96 +1,96 @@
-//! `gough-calib compare`: how far apart two robots are, in shape (each in its own home frame).
-//!
-//! Leg lengths only determine the shape of the robot: where its base frame sits is a convention.
-//! Comparing two robots point by point in their base frames mixes frame choices into the result;
-//! in the home frame (origin b1, x towards b2, b3 in the xy-plane) only the shape remains.
+//! `gough-calib compare`: how far apart two robots are, in shape, each in its own home frame
+//! ([`platform_model::ShapeDifference`]).
 
-use std::io::Write;
+use std::io::{self, Write};
 
-use serde_json::json;
+use platform_model::{ShapeDifference, ShapeDifferenceReport, Side};
 
+use super::Command;
 use crate::args::CompareArgs;
 use crate::error::CliError;
 use crate::input::RobotSpec;
+use crate::render;
 
-/// Runs `compare`.
-pub fn run(args: &CompareArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (spec_a, spec_b) = (RobotSpec::new(&args.robot), RobotSpec::new(&args.reference));
-    let (a, b) = (spec_a.load()?, spec_b.load()?);
-    let ha = a
-        .in_home_frame()
-        .map_err(|e| CliError::input(&args.robot, e))?;
-    let hb = b
-        .in_home_frame()
-        .map_err(|e| CliError::input(&args.reference, e))?;
-    let base: Vec<f64> = (0..6).map(|j| (ha.base[j] - hb.base[j]).norm()).collect();
-    let platform: Vec<f64> = (0..6)
-        .map(|j| (ha.platform[j] - hb.platform[j]).norm())
-        .collect();
-    let (la, lb) = (a.home_lengths(), b.home_lengths());
-    let legs: Vec<f64> = (0..6).map(|j| la[j] - lb[j]).collect();
-    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
-    // offsets when both robots carry them: ρ_A − ρ_B per leg
-    let offsets: Option<Vec<f64>> = a
-        .offsets()
-        .zip(b.offsets())
-        .map(|(x, y)| (0..6).map(|j| x[j] - y[j]).collect());
-    if args.json {
-        let v = json!({
-            "robot": args.robot, "reference": args.reference,
-            "base_mm": base, "platform_mm": platform, "home_length_difference_mm": legs,
-            "offset_difference_mm": offsets,
-            "rms_base_mm": rms(&base),
-            "rms_base_a2_a6_mm": rms(&base[1..]), "rms_platform_b2_b6_mm": rms(&platform[1..]),
-            "rms_offsets_mm": offsets.as_deref().map(rms),
-        });
-        let text = serde_json::to_string_pretty(&v).map_err(|e| CliError::Usage(e.to_string()))?;
-        return writeln!(out, "{text}").map_err(CliError::Stdout);
+/// A checked `compare` invocation.
+#[derive(Debug)]
+pub(crate) struct Config {
+    robot: RobotSpec,
+    reference: RobotSpec,
+    json: bool,
+}
+
+impl Command for Config {
+    type Args = CompareArgs;
+    type Report = ShapeDifference;
+
+    fn from_args(args: &CompareArgs) -> Result<Self, CliError> {
+        Ok(Config {
+            robot: RobotSpec::new(&args.robot),
+            reference: RobotSpec::new(&args.reference),
+            json: args.json,
+        })
     }
-    let w = |out: &mut dyn Write, s: String| writeln!(out, "{s}").map_err(CliError::Stdout);
-    w(
+
+    fn compute(&self) -> Result<ShapeDifference, CliError> {
+        let (a, b) = (self.robot.load()?, self.reference.load()?);
+        ShapeDifference::between(&a, &b).map_err(|(side, e)| match side {
+            Side::Robot => CliError::input(self.robot.to_string(), e),
+            Side::Reference => CliError::input(self.reference.to_string(), e),
+        })
+    }
+
+    fn print(&self, d: &ShapeDifference, out: &mut dyn Write) -> io::Result<()> {
+        let (robot, reference) = (self.robot.to_string(), self.reference.to_string());
+        if self.json {
+            return render::json(out, &ShapeDifferenceReport::new(d, &robot, &reference));
+        }
+        writeln!(
+            out,
+            "{robot} against {reference} (home frames: shape only), mm"
+        )?;
+        write_legs(d, out)?;
+        write_rms(d, out)
+    }
+}
+
+/// One row per leg: |Δa|, |Δb|, Δρ, Δ home length.
+fn write_legs(d: &ShapeDifference, out: &mut dyn Write) -> io::Result<()> {
+    writeln!(
         out,
-        format!(
-            "{} against {} (home frames: shape only), mm",
-            args.robot, args.reference
-        ),
-    )?;
-    w(
-        out,
-        format!(
-            "  {:<5} {:>12} {:>12} {:>12} {:>14}",
-            "leg", "|Δa|", "|Δb|", "Δρ", "Δ home length"
-        ),
+        "  {:<5} {:>12} {:>12} {:>12} {:>14}",
+        "leg", "|Δa|", "|Δb|", "Δρ", "Δ home length"
     )?;
     for j in 0..6 {
-        let o = offsets
-            .as_ref()
+        let o = d
+            .offsets
             .map_or_else(|| "–".to_string(), |o| format!("{:.6}", o[j]));
-        w(
+        writeln!(
             out,
-            format!(
-                "  {:<5} {:>12.6} {:>12.6} {:>12} {:>14.6}",
-                j + 1,
-                base[j],
-                platform[j],
-                o,
-                legs[j]
-            ),
+            "  {:<5} {:>12.6} {:>12.6} {:>12} {:>14.6}",
+            j + 1,
+            d.base[j],
+            d.platform[j],
+            o,
+            d.home_length[j]
         )?;
     }
-    let o = offsets
-        .as_deref()
-        .map_or_else(String::new, |o| format!(", offsets {:.6} mm", rms(o)));
-    w(
+    Ok(())
+}
+
+/// The RMS figures, and what pairs (1,k) do not identify.
+fn write_rms(d: &ShapeDifference, out: &mut dyn Write) -> io::Result<()> {
+    let o = d
+        .rms_offsets()
+        .map_or_else(String::new, |o| format!(", offsets {o:.6} mm"));
+    writeln!(
         out,
-        format!(
-            "  RMS a1..a6 {:.6} mm, a2..a6 {:.6} mm, b2..b6 {:.6} mm{o}",
-            rms(&base),
-            rms(&base[1..]),
-            rms(&platform[1..])
-        ),
+        "  RMS a1..a6 {:.6} mm, a2..a6 {:.6} mm, b2..b6 {:.6} mm{o}",
+        d.rms_base(),
+        d.rms_base_a2_a6(),
+        d.rms_platform_b2_b6()
     )?;
-    w(
+    writeln!(
         out,
-        "  (pairs (1,k) alone do not identify a1, nor lengths the offsets: a calibrated file lists in `not_identified` what it kept from the nominal)".into(),
+        "  (pairs (1,k) alone do not identify a1, nor lengths the offsets: a calibrated file lists in `not_identified` what it kept from the nominal)"
     )
 }

@@ -1,70 +1,99 @@
-//! `gough-calib robots`: the built-in robots, as a table or as JSON.
+//! `gough-calib robots`: the built-in robots ([`platform_model::BUILTINS`]), as a table or as
+//! JSON, or one of them exported as a robot file.
 
-use std::io::Write;
+use std::io::{self, Write};
+use std::path::PathBuf;
 
-use serde::Serialize;
+use platform_model::{BUILTINS, BuiltinList};
 
+use super::{Command, OutputFile};
 use crate::args::RobotsArgs;
 use crate::error::CliError;
+use crate::output;
+use crate::render;
 
-#[derive(Debug, Serialize)]
-struct RobotEntry {
-    name: &'static str,
-    spec: String,
-    description: &'static str,
+/// A checked `robots` invocation.
+#[derive(Debug)]
+pub(crate) struct Config {
+    json: bool,
+    /// The built-in to export, as given (`NAME` or `builtin:NAME`).
+    export: Option<String>,
+    output: Option<PathBuf>,
 }
 
-#[derive(Debug, Serialize)]
-struct RobotList {
-    robots: Vec<RobotEntry>,
+/// The list, or one robot's file.
+#[derive(Debug)]
+pub(crate) enum Report {
+    /// Every built-in robot.
+    List(BuiltinList),
+    /// The robot file of the built-in named.
+    Export {
+        /// Its bare name.
+        name: String,
+        /// The robot file.
+        text: String,
+    },
 }
 
-/// Exports a built-in robot as a robot file (`NAME` or `builtin:NAME`).
-fn export(name: &str, args: &RobotsArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let bare = name.strip_prefix("builtin:").unwrap_or(name);
-    let g = platform_model::builtin(bare).map_err(|e| CliError::input(name, e))?;
-    let description = platform_model::BUILTINS
-        .iter()
-        .find(|b| b.name == bare)
-        .map_or("", |b| b.description);
-    let comment = format!(
-        "built-in robot `builtin:{bare}` of gough-calib {}",
-        env!("CARGO_PKG_VERSION")
-    );
-    let text = platform_model::write_robot(&g, &[&comment, description], &[]);
-    match &args.output {
-        Some(path) => {
-            crate::output::ensure_not_input(path, &[])?;
-            crate::output::write_atomic(path, text.as_bytes())?;
-            writeln!(out, "wrote {} (builtin:{bare})", path.display()).map_err(CliError::Stdout)
+impl Command for Config {
+    type Args = RobotsArgs;
+    type Report = Report;
+
+    fn from_args(args: &RobotsArgs) -> Result<Self, CliError> {
+        if let Some(path) = &args.output {
+            output::ensure_not_input(path, &[])?;
         }
-        None => out.write_all(text.as_bytes()).map_err(CliError::Stdout),
+        Ok(Config {
+            json: args.json,
+            export: args.export.clone(),
+            output: args.output.clone(),
+        })
     }
-}
 
-/// Lists [`platform_model::BUILTINS`], or exports one of them.
-pub fn run(args: &RobotsArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    if let Some(name) = &args.export {
-        return export(name, args, out);
-    }
-    let list = RobotList {
-        robots: platform_model::BUILTINS
+    fn compute(&self) -> Result<Report, CliError> {
+        let Some(name) = &self.export else {
+            return Ok(Report::List(BuiltinList::all()));
+        };
+        let bare = name.strip_prefix("builtin:").unwrap_or(name);
+        let g = platform_model::builtin(bare).map_err(|e| CliError::input(name, e))?;
+        let description = BUILTINS
             .iter()
-            .map(|b| RobotEntry {
-                name: b.name,
-                spec: format!("builtin:{}", b.name),
-                description: b.description,
-            })
-            .collect(),
-    };
-    if args.json {
-        let text = serde_json::to_string_pretty(&list).map_err(|e| CliError::Stdout(e.into()))?;
-        writeln!(out, "{text}").map_err(CliError::Stdout)
-    } else {
-        let width = list.robots.iter().map(|r| r.spec.len()).max().unwrap_or(0);
-        for r in &list.robots {
-            writeln!(out, "{:width$}  {}", r.spec, r.description).map_err(CliError::Stdout)?;
+            .find(|b| b.name == bare)
+            .map_or("", |b| b.description);
+        let comment = format!(
+            "built-in robot `builtin:{bare}` of gough-calib {}",
+            env!("CARGO_PKG_VERSION")
+        );
+        Ok(Report::Export {
+            name: bare.to_string(),
+            text: platform_model::write_robot(&g, &[&comment, description], &[]),
+        })
+    }
+
+    fn print(&self, r: &Report, out: &mut dyn Write) -> io::Result<()> {
+        match r {
+            Report::List(list) if self.json => render::json(out, list),
+            Report::List(list) => {
+                let width = list.robots.iter().map(|r| r.spec.len()).max().unwrap_or(0);
+                for r in &list.robots {
+                    writeln!(out, "{:width$}  {}", r.spec, r.description)?;
+                }
+                Ok(())
+            }
+            // to standard output unless -o names a file
+            Report::Export { text, .. } if self.output.is_none() => out.write_all(text.as_bytes()),
+            Report::Export { .. } => Ok(()),
         }
-        Ok(())
+    }
+
+    fn files(&self, r: &Report) -> Result<Vec<OutputFile>, CliError> {
+        match (r, &self.output) {
+            (Report::Export { name, text }, Some(path)) => Ok(vec![OutputFile {
+                path: path.clone(),
+                contents: text.clone().into_bytes(),
+                note: Some(format!("wrote {} (builtin:{name})", path.display())),
+            }]),
+            _ => Ok(Vec::new()),
+        }
     }
 }

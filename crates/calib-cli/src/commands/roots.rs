@@ -1,30 +1,76 @@
-//! `gough-calib roots`: every algebraic root branch of stage 1, pair by pair.
+//! `gough-calib roots`: every algebraic root branch of stage 1, pair by pair
+//! ([`calib_solver::stage1::stage1_pair`]).
 
-use std::io::Write;
+use std::io::{self, Write};
 use std::path::PathBuf;
 
+use calib_solver::report::RootsReport;
 use calib_solver::stage1::{PairRoots, PairStage1, RootKind, Stage1Options, stage1_pair};
-use platform_model::{Measurements, ParseOptions};
+use platform_model::ParseOptions;
 
+use super::Command;
 use crate::args::RootsArgs;
 use crate::error::CliError;
 use crate::input::{self, RobotSpec};
-use crate::json::{self, PairRootsReport, RootsReport};
+use crate::render;
 
-/// Stage 1 of every pair (for readings, the four-line route), with the closed-form cross-check;
-/// `prior` offsets (a nominal's) serve pairs whose four-line problem is degenerate.
-pub fn all_pairs(
-    m: &Measurements,
-    path: &str,
-    prior: Option<&[f64; 6]>,
-) -> Result<Vec<PairRoots>, CliError> {
-    m.pairs
-        .iter()
-        .map(|pm| {
-            stage1_pair(&m.home, pm, m.quantity, prior, &Stage1Options::default())
-                .map_err(|e| CliError::solve(path, path, e))
+/// A checked `roots` invocation.
+#[derive(Debug)]
+pub(crate) struct Config {
+    measurements: PathBuf,
+    parse: ParseOptions,
+    /// A robot whose offsets serve pairs whose four-line problem is degenerate.
+    nominal: Option<RobotSpec>,
+    json: bool,
+}
+
+impl Command for Config {
+    type Args = RootsArgs;
+    /// Stage 1 of every pair (for readings, the four-line route), with the closed-form
+    /// cross-check.
+    type Report = Vec<PairRoots>;
+
+    fn from_args(args: &RootsArgs) -> Result<Self, CliError> {
+        Ok(Config {
+            measurements: args.measurements.clone(),
+            parse: ParseOptions {
+                clamp_tolerance: args.clamp_tolerance,
+                ..Default::default()
+            },
+            nominal: args.nominal.as_ref().map(RobotSpec::new),
+            json: args.json,
         })
-        .collect()
+    }
+
+    fn compute(&self) -> Result<Vec<PairRoots>, CliError> {
+        let m = input::load_measurements(&self.measurements, &self.parse)?;
+        let prior = match &self.nominal {
+            Some(n) => n.load()?.offsets(),
+            None => None,
+        };
+        let path = self.measurements.display().to_string();
+        m.pairs
+            .iter()
+            .map(|pm| {
+                stage1_pair(
+                    &m.home,
+                    pm,
+                    m.quantity,
+                    prior.as_ref(),
+                    &Stage1Options::default(),
+                )
+                .map_err(|e| CliError::solve(&path, &path, e))
+            })
+            .collect()
+    }
+
+    fn print(&self, pairs: &Vec<PairRoots>, out: &mut dyn Write) -> io::Result<()> {
+        if self.json {
+            render::json(out, &RootsReport::new(pairs))
+        } else {
+            write_table(pairs, out)
+        }
+    }
 }
 
 fn kind_name(k: RootKind) -> &'static str {
@@ -43,16 +89,7 @@ fn spurious_reason(t: num_complex::Complex64) -> &'static str {
     }
 }
 
-/// The JSON of `roots --json` (formats.md): for lengths every root of the elimination polynomial,
-/// as many times as its multiplicity; for readings the two planes, each with its elimination, and
-/// the four roots of the pair (each plane's ±τ).
-pub fn report(pairs: &[PairRoots]) -> RootsReport {
-    RootsReport {
-        pairs: pairs.iter().map(PairRootsReport::new).collect(),
-    }
-}
-
-fn write_elimination(s: &PairStage1, indent: &str, out: &mut dyn Write) -> std::io::Result<()> {
+fn write_elimination(s: &PairStage1, indent: &str, out: &mut dyn Write) -> io::Result<()> {
     let sv: Vec<String> = s
         .singular_values
         .iter()
@@ -106,7 +143,7 @@ fn write_elimination(s: &PairStage1, indent: &str, out: &mut dyn Write) -> std::
 }
 
 /// The human report.
-pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<()> {
+fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> io::Result<()> {
     for p in pairs {
         let free: Vec<String> = p.pair.free_legs().iter().map(|j| j.to_string()).collect();
         let poses = p.eliminations.first().map_or(0, |e| e.d.nrows());
@@ -160,26 +197,4 @@ pub fn write_table(pairs: &[PairRoots], out: &mut dyn Write) -> std::io::Result<
         writeln!(out)?;
     }
     Ok(())
-}
-
-/// Runs `roots`.
-pub fn run(args: &RootsArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let path: PathBuf = args.measurements.clone();
-    let opts = ParseOptions {
-        clamp_tolerance: args.clamp_tolerance,
-        ..Default::default()
-    };
-    let m = input::load_measurements(&path, &opts)?;
-    let shown = path.display().to_string();
-    let prior = match &args.nominal {
-        Some(n) => RobotSpec::new(n).load()?.offsets(),
-        None => None,
-    };
-    let pairs = all_pairs(&m, &shown, prior.as_ref())?;
-    if args.json {
-        out.write_all(json::to_text(&report(&pairs)).as_bytes())
-            .map_err(CliError::Stdout)
-    } else {
-        write_table(&pairs, out).map_err(CliError::Stdout)
-    }
 }

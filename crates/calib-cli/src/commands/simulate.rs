@@ -1,12 +1,15 @@
-//! `gough-calib simulate`: the leg lengths a robot records under a protocol, as a measurement file.
+//! `gough-calib simulate`: the leg lengths a robot records under a protocol
+//! ([`platform_model::simulate`]), as a measurement file.
 
-use std::io::Write;
+use std::io::{self, Write};
 use std::path::PathBuf;
 
 use platform_model::{
-    Measurements, Noise, ParseOptions, Simulation, parse_measurements, simulate, write_measurements,
+    Measurements, ModelError, Noise, ParseOptions, Simulation, parse_measurements, simulate,
+    write_measurements,
 };
 
+use super::{Command, OutputFile};
 use crate::args::SimulateArgs;
 use crate::error::CliError;
 use crate::input::{self, RobotSpec};
@@ -14,18 +17,28 @@ use crate::output;
 
 /// A checked `simulate` invocation.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Config {
+pub(crate) struct Config {
     /// The true robot.
-    pub robot: RobotSpec,
+    robot: RobotSpec,
     /// The protocol file.
-    pub protocol: PathBuf,
+    protocol: PathBuf,
     /// The measurement file to write.
-    pub output: PathBuf,
+    output: PathBuf,
 }
 
-impl Config {
-    /// Validates the arguments: the output must not be one of the inputs.
-    pub fn from_args(args: &SimulateArgs) -> Result<Self, CliError> {
+/// The measurement file a simulation gives: its text, checked to read back, and its content.
+#[derive(Debug)]
+pub(crate) struct Report {
+    text: String,
+    measurements: Measurements,
+}
+
+impl Command for Config {
+    type Args = SimulateArgs;
+    type Report = Report;
+
+    /// The output must not be one of the inputs.
+    fn from_args(args: &SimulateArgs) -> Result<Self, CliError> {
         let config = Config {
             robot: RobotSpec::new(&args.robot),
             protocol: args.protocol.clone(),
@@ -37,57 +50,54 @@ impl Config {
         )?;
         Ok(config)
     }
+
+    /// The text of the measurement file, checked to be a valid measurement file (a protocol
+    /// with a zero angle or a repeated pose would not give one).
+    fn compute(&self) -> Result<Report, CliError> {
+        let robot = self.robot.load()?;
+        let protocol = input::load_protocol(&self.protocol)?;
+        let protocol_path = self.protocol.display().to_string();
+        let sim = simulate(&robot, &protocol)
+            .map_err(|e| blame_simulation(&self.robot.to_string(), &protocol_path, e))?;
+        let header = header(self, robot.name(), protocol.noise, protocol.seed, &sim);
+        let lines: Vec<&str> = header.iter().map(String::as_str).collect();
+        let text = write_measurements(&sim.measurements, &lines);
+        let measurements = parse_measurements(&text, &ParseOptions::default())
+            .map_err(|e| inconsistent(self, e))?
+            .value;
+        Ok(Report { text, measurements })
+    }
+
+    /// Nothing but the line naming the file, once it is written.
+    fn print(&self, _: &Report, _: &mut dyn Write) -> io::Result<()> {
+        Ok(())
+    }
+
+    fn files(&self, r: &Report) -> Result<Vec<OutputFile>, CliError> {
+        let m = &r.measurements;
+        Ok(vec![OutputFile {
+            path: self.output.clone(),
+            contents: r.text.clone().into_bytes(),
+            note: Some(format!(
+                "wrote {}: {} clamped pairs, {} measurement poses",
+                self.output.display(),
+                m.pairs.len(),
+                m.n_poses()
+            )),
+        }])
+    }
 }
 
-/// Runs `simulate`: reads the robot and protocol, simulates, writes the measurement file and a
-/// one-line summary on `out`.
-pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let config = Config::from_args(args)?;
-    let (text, m) = measurement_file(&config)?;
-    output::write_atomic(&config.output, text.as_bytes())?;
-    let poses: usize = m.pairs.iter().map(|p| p.poses.len()).sum();
-    writeln!(
-        out,
-        "wrote {}: {} clamped pairs, {} measurement poses",
-        config.output.display(),
-        m.pairs.len(),
-        poses
-    )
-    .map_err(CliError::Stdout)
-}
-
-/// [`simulate`], its errors blamed on the file that can fix them: the robot (`robot_name`) for
-/// what only a robot can cause (readings of a robot without offsets), the protocol
-/// (`protocol_name`) for the rest (its noise, its poses, its keys).
-pub fn simulate_blaming(
-    robot: &platform_model::Geometry,
-    robot_name: &str,
-    protocol: &platform_model::Protocol,
-    protocol_name: &str,
-) -> Result<platform_model::Simulation, CliError> {
-    simulate(robot, protocol).map_err(|e| match e {
-        platform_model::ModelError::NoOffsets { .. } => CliError::input(robot_name, e),
+/// A simulation error blamed on the robot (what only a robot can cause: readings of a robot
+/// without offsets) or the protocol (the rest).
+pub(crate) fn blame_simulation(robot_name: &str, protocol_name: &str, e: ModelError) -> CliError {
+    match e {
+        ModelError::NoOffsets { .. } => CliError::input(robot_name, e),
         _ => CliError::input(protocol_name, e),
-    })
+    }
 }
 
-/// The text of the measurement file that `config` produces, checked to be a valid measurement
-/// file (a protocol with a zero angle or a repeated pose would not give one), and its content.
-pub fn measurement_file(config: &Config) -> Result<(String, Measurements), CliError> {
-    let robot = config.robot.load()?;
-    let protocol = input::load_protocol(&config.protocol)?;
-    let protocol_path = config.protocol.display().to_string();
-    let sim = simulate_blaming(&robot, &config.robot.to_string(), &protocol, &protocol_path)?;
-    let header = header(config, robot.name(), protocol.noise, protocol.seed, &sim);
-    let lines: Vec<&str> = header.iter().map(String::as_str).collect();
-    let text = write_measurements(&sim.measurements, &lines);
-    let m = parse_measurements(&text, &ParseOptions::default())
-        .map_err(|e| inconsistent(config, e))?
-        .value;
-    Ok((text, m))
-}
-
-fn inconsistent(config: &Config, e: platform_model::ModelError) -> CliError {
+fn inconsistent(config: &Config, e: ModelError) -> CliError {
     use platform_model::KeyProblem;
     // lengths beyond any hexapod come from the robot (its coordinates), not from the poses
     let absurd_robot = matches!(
