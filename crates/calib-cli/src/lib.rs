@@ -10,6 +10,16 @@
 //! plots), `input` (reading files and `builtin:NAME`), `output` (atomic output files that never
 //! overwrite an input), `error` (messages and exit statuses). docs/architecture.md says where a
 //! new command, report or renderer goes.
+//!
+//! ## Dependencies
+//!
+//! - `platform-model`, `calib-solver`, `forward-kinematics`: every computation, and the report
+//!   types the JSON serialises.
+//! - `clap`: the command line (derive). `serde` + `serde_json`: the JSON of the report types.
+//! - `nalgebra`: the points and rotations the text reports print.
+//! - `plotters`: the SVG plots (`study`, `accuracy --svg`). `indicatif`: `study`'s progress bar.
+//! - `tempfile`: atomic outputs (a temporary file beside the target, renamed onto it).
+//! - `thiserror`: [`CliError`].
 
 mod args;
 mod commands;

@@ -86,33 +86,38 @@ impl Command for Config {
     }
 }
 
-/// A table of errors: a label column and base, platform, offsets.
-fn table_head(out: &mut dyn Write, title: &str, offsets: bool) -> io::Result<()> {
+/// A table of errors: a title over a label column, and base, platform (and offsets) columns;
+/// each row with its label, its errors and how many decimals (scientific below 1e-3).
+fn write_table(
+    out: &mut dyn Write,
+    title: &str,
+    offsets: bool,
+    rows: &[(&str, Errors, usize)],
+) -> io::Result<()> {
     let last = if offsets { "offsets" } else { "" };
     writeln!(
         out,
         "{title:<52} {:>12} {:>12} {:>10}",
         "base", "platform", last
-    )
-}
-
-/// A row of a table of errors, with `digits` decimals (scientific below 1e-3).
-fn table_row(out: &mut dyn Write, label: &str, e: Errors, digits: usize) -> io::Result<()> {
-    let f = |x: f64| {
-        if x != 0.0 && x.abs() < 1e-3 {
-            format!("{x:.1e}")
-        } else {
-            format!("{x:.digits$}")
-        }
-    };
-    let o = e.offsets.map_or(String::from("–"), f);
-    writeln!(
-        out,
-        "{label:<52} {:>12} {:>12} {:>10}",
-        f(e.base),
-        f(e.platform),
-        o
-    )
+    )?;
+    for &(label, e, digits) in rows {
+        let f = |x: f64| {
+            if x != 0.0 && x.abs() < 1e-3 {
+                format!("{x:.1e}")
+            } else {
+                format!("{x:.digits$}")
+            }
+        };
+        let o = e.offsets.map_or(String::from("–"), f);
+        writeln!(
+            out,
+            "{label:<52} {:>12} {:>12} {:>10}",
+            f(e.base),
+            f(e.platform),
+            o
+        )?;
+    }
+    Ok(())
 }
 
 fn paper_errors(p: [f64; 2]) -> Errors {
@@ -139,33 +144,31 @@ fn write_paper(p: &PaperResult, out: &mut dyn Write) -> io::Result<()> {
         "Protocol: clamped pairs (1,2)..(1,5), 4 poses each at {DEMO_ANGLES:?} degrees; 5 home + 64 pose lengths."
     )?;
     writeln!(out)?;
-    table_head(out, "error on attachment points (mm)", false)?;
-    table_row(
-        out,
-        "paper, no noise (Left-Hand)",
-        paper_errors(PAPER_FIGURES[0]),
-        1,
-    )?;
-    table_row(out, "ours, no noise (RMS over points)", p.noise_free, 1)?;
-    let noisy_paper = paper_errors(PAPER_FIGURES[1]);
-    table_row(out, "paper, 1 µm uniform noise (Left-Hand)", noisy_paper, 3)?;
-    table_row(
-        out,
-        "ours, 1 µm, one run (seed 1, RMS over points)",
-        p.one_run,
-        4,
-    )?;
     let mc = format!(
         "ours, 1 µm, RMS over {} Monte-Carlo trials",
         p.monte_carlo.trials
     );
-    table_row(out, &mc, p.monte_carlo.errors, 4)?;
-    table_row(
-        out,
-        "Cramér–Rao bound, same experiment (RMS σ)",
-        p.cramer_rao,
-        4,
-    )?;
+    let rows = [
+        (
+            "paper, no noise (Left-Hand)",
+            paper_errors(PAPER_FIGURES[0]),
+            1,
+        ),
+        ("ours, no noise (RMS over points)", p.noise_free, 1),
+        (
+            "paper, 1 µm uniform noise (Left-Hand)",
+            paper_errors(PAPER_FIGURES[1]),
+            3,
+        ),
+        (
+            "ours, 1 µm, one run (seed 1, RMS over points)",
+            p.one_run,
+            4,
+        ),
+        (&mc, p.monte_carlo.errors, 4),
+        ("Cramér–Rao bound, same experiment (RMS σ)", p.cramer_rao, 4),
+    ];
+    write_table(out, "error on attachment points (mm)", false, &rows)?;
     writeln!(out)?;
     writeln!(
         out,
@@ -215,26 +218,26 @@ fn write_full_model(f: &FullModelResult, out: &mut dyn Write) -> io::Result<()> 
         "poses each at {DEMO_ANGLES:?} degrees, readings: every one of the 36 parameters in the home frame."
     )?;
     writeln!(out)?;
-    table_head(out, "error (mm, RMS)", true)?;
-    table_row(out, "six pairs of readings, no noise", f.noise_free, 1)?;
-    table_row(
-        out,
-        "six pairs of readings, 1 µm, one run (seed 1)",
-        f.one_run,
-        4,
-    )?;
     let mc = format!(
         "six pairs of readings, 1 µm, RMS over {} trials",
         f.monte_carlo.trials
     );
-    table_row(out, &mc, f.monte_carlo.errors, 4)?;
-    table_row(out, "Cramér–Rao bound, six pairs (RMS σ)", f.cramer_rao, 4)?;
-    table_row(
-        out,
-        "paper's pairs, offsets taken as nominal, no noise",
-        f.offsets_taken_as_nominal,
-        3,
-    )?;
+    let rows = [
+        ("six pairs of readings, no noise", f.noise_free, 1),
+        (
+            "six pairs of readings, 1 µm, one run (seed 1)",
+            f.one_run,
+            4,
+        ),
+        (&mc, f.monte_carlo.errors, 4),
+        ("Cramér–Rao bound, six pairs (RMS σ)", f.cramer_rao, 4),
+        (
+            "paper's pairs, offsets taken as nominal, no noise",
+            f.offsets_taken_as_nominal,
+            3,
+        ),
+    ];
+    write_table(out, "error (mm, RMS)", true, &rows)?;
     writeln!(out)?;
     writeln!(
         out,

@@ -81,8 +81,9 @@ fn kind_name(k: RootKind) -> &'static str {
     }
 }
 
-fn spurious_reason(t: num_complex::Complex64) -> &'static str {
-    if t.norm() < 1e-3 {
+/// Why a spurious root (of modulus `modulus`) is one.
+fn spurious_reason(modulus: f64) -> &'static str {
+    if modulus < 1e-3 {
         "home pose (t = 0)"
     } else {
         "cyclic point (t = ±i)"
@@ -127,7 +128,7 @@ fn write_elimination(s: &PairStage1, indent: &str, out: &mut dyn Write) -> io::R
                     .collect();
                 format!("{}   residual {:.2e}", a.join(" "), sol.residual)
             }
-            (None, RootKind::Spurious) => spurious_reason(r.t1).to_string(),
+            (None, RootKind::Spurious) => spurious_reason(r.t1.norm()).to_string(),
             (None, _) => "no real angles".to_string(),
         };
         writeln!(
