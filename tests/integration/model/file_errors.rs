@@ -437,7 +437,6 @@ fn noise_parameters_must_match_their_kind() {
     }
 }
 
-
 #[test]
 fn unknown_builtin() {
     for e in [

@@ -159,7 +159,6 @@ fn degenerate_home_frame() {
     );
 }
 
-
 #[test]
 fn home_outside_stroke() {
     let g = hexapod();

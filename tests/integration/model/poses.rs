@@ -101,7 +101,6 @@ fn unreachable_driven_length() {
     );
 }
 
-
 #[test]
 fn zero_and_repeated_angles_are_refused_in_protocols() {
     let angles = |a: &str| parse_protocol(&format!("[[pair]]\nclamped = [1, 2]\nangles = {a}\n"));
