@@ -24,7 +24,9 @@ pub use demo::{
     DEMO_ANGLES, Demo, DemoError, DemoOptions, DemoReport, FullModelResult, PAPER_FIGURES,
     PAPER_NOISE, PaperResult, demo, full_model_calibration,
 };
-pub use study::{Level, Study, StudyError, StudyOptions, StudyOptionsError, study};
+pub use study::{
+    ABSURD_NOISE_MM, Level, Study, StudyError, StudyOptions, StudyOptionsError, study,
+};
 
 use platform_model::{Geometry, HomeGeometry, Leg, LegSet, ModelError, Noise, Protocol, simulate};
 use rayon::prelude::*;
