@@ -14,6 +14,7 @@ use calib_solver::montecarlo::{
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use platform_model::{Noise, Protocol};
+use plotters::coord::combinators::LogCoord;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
@@ -370,44 +371,8 @@ fn plot_levels(levels: &[Level]) -> Result<String, plot::PlotError> {
             .light_line_style(BLACK.mix(0.05))
             .bold_line_style(BLACK.mix(0.15))
             .draw()?;
-        let points = levels.iter().flat_map(|l| {
-            l.outcomes
-                .iter()
-                .filter(|o| o.rms_base_error.is_finite() && o.rms_base_error > 0.0)
-                .map(|o| Circle::new((l.amplitude, o.rms_base_error), 2, BASE.mix(0.3).filled()))
-        });
-        chart
-            .draw_series(points)?
-            .label("one trial, RMS base error")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 3, BASE.mix(0.5).filled()));
-        let monte_carlo: [Curve; 2] = [
-            ("Monte-Carlo RMS, base", BASE, |l| l.monte_carlo.base),
-            ("Monte-Carlo RMS, platform", PLATFORM, |l| {
-                l.monte_carlo.platform
-            }),
-        ];
-        for (name, colour, f) in monte_carlo {
-            let style = colour.mix(0.6).stroke_width(3);
-            chart
-                .draw_series(LineSeries::new(positive(levels, f), style).point_size(4))?
-                .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        }
-        let bounds: [Curve; 2] = [
-            ("Cramér–Rao bound, base", BASE_DARK, |l| l.crb.base),
-            ("Cramér–Rao bound, platform", PLATFORM_DARK, |l| {
-                l.crb.platform
-            }),
-        ];
-        for (name, colour, f) in bounds {
-            let style = colour.stroke_width(2);
-            chart
-                .draw_series(DashedLineSeries::new(positive(levels, f), 8, 5, style))?
-                .label(name)
-                .legend(move |(x, y)| {
-                    DashedPathElement::new(vec![(x, y), (x + 20, y)], 6, 3, style)
-                });
-        }
+        draw_trials(&mut chart, levels)?;
+        draw_curves(&mut chart, levels)?;
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
@@ -417,6 +382,55 @@ fn plot_levels(levels: &[Level]) -> Result<String, plot::PlotError> {
             .draw()?;
         Ok(())
     })
+}
+
+/// The log–log chart of the plot.
+type LogLog<'a, 'b> = plot::Chart<'a, 'b, LogCoord<f64>, LogCoord<f64>>;
+
+/// Every trial's RMS base error, as a faint dot.
+fn draw_trials(chart: &mut LogLog<'_, '_>, levels: &[Level]) -> Result<(), plot::PlotError> {
+    let points = levels.iter().flat_map(|l| {
+        l.outcomes
+            .iter()
+            .filter(|o| o.rms_base_error.is_finite() && o.rms_base_error > 0.0)
+            .map(|o| Circle::new((l.amplitude, o.rms_base_error), 2, BASE.mix(0.3).filled()))
+    });
+    chart
+        .draw_series(points)?
+        .label("one trial, RMS base error")
+        .legend(move |(x, y)| Circle::new((x + 10, y), 3, BASE.mix(0.5).filled()));
+    Ok(())
+}
+
+/// The Monte-Carlo RMS errors as lines, the Cramér–Rao bounds as dashed lines over them.
+fn draw_curves(chart: &mut LogLog<'_, '_>, levels: &[Level]) -> Result<(), plot::PlotError> {
+    let monte_carlo: [Curve; 2] = [
+        ("Monte-Carlo RMS, base", BASE, |l| l.monte_carlo.base),
+        ("Monte-Carlo RMS, platform", PLATFORM, |l| {
+            l.monte_carlo.platform
+        }),
+    ];
+    for (name, colour, f) in monte_carlo {
+        let style = colour.mix(0.6).stroke_width(3);
+        chart
+            .draw_series(LineSeries::new(positive(levels, f), style).point_size(4))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+    }
+    let bounds: [Curve; 2] = [
+        ("Cramér–Rao bound, base", BASE_DARK, |l| l.crb.base),
+        ("Cramér–Rao bound, platform", PLATFORM_DARK, |l| {
+            l.crb.platform
+        }),
+    ];
+    for (name, colour, f) in bounds {
+        let style = colour.stroke_width(2);
+        chart
+            .draw_series(DashedLineSeries::new(positive(levels, f), 8, 5, style))?
+            .label(name)
+            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 20, y)], 6, 3, style));
+    }
+    Ok(())
 }
 
 /// The points `(a, f(level))` with a positive finite value: what a log scale can show.
