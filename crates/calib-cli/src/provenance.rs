@@ -72,7 +72,7 @@ pub fn calibrate_command(args: &CalibrateArgs) -> Vec<String> {
     c
 }
 
-/// The provenance of a calibration, gathered before it runs ([`Pending::gather`]) and completed
+/// The provenance of a calibration, gathered before it runs ([`Plan::gather`]) and completed
 /// with its σ after ([`Pending::finish`]).
 #[derive(Debug, Clone)]
 pub struct Pending {
@@ -96,32 +96,47 @@ fn read_bytes(path: &Path) -> Result<Vec<u8>, CliError> {
     })
 }
 
-impl Pending {
-    /// Hashes the inputs of `calibrate` and fixes the date and the command.
-    pub fn gather(
-        args: &CalibrateArgs,
-        source_date_epoch: Option<&str>,
-    ) -> Result<Pending, CliError> {
-        // a bad SOURCE_DATE_EPOCH is a usage error: before anything is read
-        let date = date(source_date_epoch)?;
-        let nominal = RobotSpec::new(&args.nominal);
+/// What a provenance will say before any input is read: the date (a bad `SOURCE_DATE_EPOCH` is
+/// a usage error found with the other flags), the command, and which inputs to hash.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    date: String,
+    command: Vec<String>,
+    nominal: String,
+    measurements: PathBuf,
+}
+
+impl Plan {
+    /// Fixes the date and the command of `calibrate`; reads no file.
+    pub fn new(args: &CalibrateArgs, source_date_epoch: Option<&str>) -> Result<Plan, CliError> {
+        Ok(Plan {
+            date: date(source_date_epoch)?,
+            command: calibrate_command(args),
+            nominal: args.nominal.clone(),
+            measurements: args.measurements.clone(),
+        })
+    }
+
+    /// Hashes the inputs, before the calibration reads them.
+    pub fn gather(&self) -> Result<Pending, CliError> {
+        let nominal = RobotSpec::new(&self.nominal);
         let mut inputs = Vec::new();
         let mut files = Vec::new();
         match nominal.path() {
             None => {
-                inputs.push(ProvenanceInput::builtin("nominal", &args.nominal));
+                inputs.push(ProvenanceInput::builtin("nominal", &self.nominal));
                 files.push(None);
             }
             Some(p) => {
                 inputs.push(ProvenanceInput::file(
                     "nominal",
-                    &args.nominal,
+                    &self.nominal,
                     &read_bytes(p)?,
                 ));
                 files.push(Some(p.to_path_buf()));
             }
         }
-        let m = &args.measurements;
+        let m = &self.measurements;
         inputs.push(ProvenanceInput::file(
             "measurements",
             m.display().to_string(),
@@ -129,13 +144,15 @@ impl Pending {
         ));
         files.push(Some(m.clone()));
         Ok(Pending {
-            date,
-            command: calibrate_command(args),
+            date: self.date.clone(),
+            command: self.command.clone(),
             inputs,
             files,
         })
     }
+}
 
+impl Pending {
     /// The provenance, with the σ the calibration used; refused (exit 2) if an input file no
     /// longer has the bytes it had when gathered.
     pub fn finish(self, sigma_mm: f64, sigma_estimated: bool) -> Result<Provenance, CliError> {
@@ -199,7 +216,7 @@ mod tests {
             nominal_error: 5.0,
             reject_outliers: true,
         };
-        let p = Pending::gather(&args, Some("0")).unwrap();
+        let p = Plan::new(&args, Some("0")).unwrap().gather().unwrap();
         let cmd = p.command.join(" ");
         assert!(
             cmd.starts_with("gough-calib calibrate --nominal builtin:nategh-agheli-2009 --measurements ")

@@ -58,6 +58,7 @@ fn the_readme_tour_runs_as_written() {
         "full.toml",
         "readings.toml",
         "calibrated.toml",
+        "hexapod.hal",
         "study.csv",
         "study.svg",
     ] {
@@ -75,6 +76,13 @@ fn the_readme_tour_runs_as_written() {
         ],
     ));
     assert!(compare.contains("RMS"), "{compare}");
+    // the export carries the calibrated geometry, six legs of genhexkins setp lines
+    let hal = std::fs::read_to_string(dir.path().join("hexapod.hal")).unwrap();
+    assert_eq!(
+        hal.lines().filter(|l| l.starts_with("setp genhexkins.")).count(),
+        36,
+        "{hal}"
+    );
 }
 
 #[test]
