@@ -1,8 +1,8 @@
-//! Regenerates `src/start_data.rs`: a random complex platform and all 40 roots of its Study
+//! Regenerates `src/homotopy/start_data.rs`: a random complex platform and all 40 roots of its Study
 //! system, found by monodromy.
 //!
 //! ```text
-//! cargo run --release -p forward-kinematics --example start_system -- [SEED] > crates/forward-kinematics/src/start_data.rs
+//! cargo run --release -p forward-kinematics --example start_system -- [SEED] > crates/forward-kinematics/src/homotopy/start_data.rs
 //! ```
 
 fn main() {

@@ -83,7 +83,7 @@ fn main() {
             by_elimination += 1;
         }
         if let Some(n) = &all.elimination_note {
-            notes.push((k, n.clone()));
+            notes.push((k, n.to_string()));
         }
         if all.termination == SolveTermination::Complete && all.count_with_multiplicity() == 40 {
             complete += 1;

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the Study system of Dietmaier's platform (exact rationals) as a Singular script.
 
-The formulation is the crate's (src/system.rs): q = (1, x1, x2, x3) (the affine chart q0 = 1, so
+The formulation is the crate's (src/study.rs): q = (1, x1, x2, x3) (the affine chart q0 = 1, so
 the spurious component q = 0 at infinity is not counted), h = (h0..h3), and seven quadrics
 
     h.h - L1^2 q.q,   h.q,   v.v + 2 h.v - (Li^2 - L1^2) q.q  (v = q Bi - Ai q, i = 2..6),

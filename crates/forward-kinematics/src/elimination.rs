@@ -16,13 +16,13 @@
 //!
 //! six equations in six unknowns, of degrees 2 and 3 (quadratic in the rotation, linear in the
 //! translation). For generic data this affine system has exactly 40 roots (an exact Gröbner
-//! basis over 𝔽₃₀₀₁₁ of a random instance: `vdim` 40, Singular; `research/template.py`).
+//! basis over 𝔽₃₀₀₁₁ of a random instance: `vdim` 40, Singular; `tools/template.py`).
 //!
 //! ## Templates
 //!
-//! `src/template*_data.rs` list the products `m·fᵢ` of each template, its basis (`1` and the six
+//! `src/templates/` lists the products `m·fᵢ` of each template, its basis (`1` and the six
 //! unknowns among them) and the action variable `a`. They were found once, over the prime field
-//! 𝔽₃₀₀₁₁, by `research/template.py`: all products of bidegree ≤ (4, 3) in (rotation,
+//! 𝔽₃₀₀₁₁, by `tools/template.py`: all products of bidegree ≤ (4, 3) in (rotation,
 //! translation); the basis by the fixpoint of Byröd et al. (permissible monomials whose
 //! `a`-multiple is not reduced are removed); then every product whose removal keeps `a·B \ B`
 //! reduced was removed, and the eliminated columns that are combinations of the others dropped.
@@ -42,8 +42,8 @@
 //! ## Certificate
 //!
 //! Each eigenpair is turned into Study parameters and refined by Newton on the Study system of
-//! `system.rs` (the same equations and rounding floor as the endpoints of the homotopy;
-//! `solve.rs`). A parameter family has at most as many isolated roots as a
+//! `study.rs` (the same equations and rounding floor as the endpoints of the homotopy;
+//! `homotopy/`). A parameter family has at most as many isolated roots as a
 //! generic member (40), so 40 pairwise-distinct nonsingular roots are all of them. Anything
 //! else — a singular elimination, fewer than 40 distinct simple roots (a special platform,
 //! lengths at a singularity, roots at infinity) — is not certified here and the caller runs the
@@ -51,67 +51,25 @@
 
 use std::sync::OnceLock;
 
-use bezoutian::{EliminationTemplate, TemplateOptions};
+use bezoutian::{BezoutianError, EliminationTemplate, TemplateOptions};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use num_complex::Complex64 as C;
 
+use crate::certify::{End, Found, SIMPLE_GROUP};
+use crate::error::{Attempt, AttemptOutcome, EliminationFailure};
+use crate::homotopy::{ASSEMBLY_MODES, END_TOLERANCE, RESIDUAL_FLOOR, SINGULAR_PIVOT};
 use crate::quat::{self, Quat};
-use crate::system::{N, Params};
-use crate::template_data as general;
-use crate::template_planar_both_data as both;
-use crate::template_planar_data as planar;
-
-/// Which template: the general one; the one for a planar platform (`bᵢ = (x, y, 0)` in the
-/// pre-rotated frames), for which the general template's elimination is singular; the one for
-/// planar base and platform (`aᵢ = (x, y, 0)` too), the most common design, for which the
-/// planar-platform template is singular in turn. (A planar base alone is generic enough for the
-/// general template: `examples/stress.rs … planar-base`.)
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Kind {
-    General,
-    PlanarPlatform,
-    PlanarBoth,
-}
-
-/// A template's data as `research/template.py` writes it.
-struct Data {
-    support_quadric: &'static [[u8; 6]],
-    support_cubic: &'static [[u8; 6]],
-    rows: &'static [(u8, [u8; 6])],
-    basis: &'static [[u8; 6]],
-    redundant: &'static [[u8; 6]],
-    action: usize,
-}
-
-/// The data of one of the generated modules.
-macro_rules! data_of {
-    ($m:ident) => {
-        Data {
-            support_quadric: &$m::SUPPORT_QUADRIC,
-            support_cubic: &$m::SUPPORT_CUBIC,
-            rows: &$m::ROWS,
-            basis: &$m::BASIS,
-            redundant: &$m::REDUNDANT,
-            action: $m::ACTION,
-        }
-    };
-}
-
-fn data(kind: Kind) -> Data {
-    match kind {
-        Kind::General => data_of!(general),
-        Kind::PlanarPlatform => data_of!(planar),
-        Kind::PlanarBoth => data_of!(both),
-    }
-}
+use crate::solve::Route;
+use crate::study::{self, N, Params, is_finite_pose, root_distance};
+use crate::templates::Template;
 
 /// The template of `kind`, built once from its data.
-pub(crate) fn template(kind: Kind) -> Result<&'static EliminationTemplate, String> {
-    static TEMPLATES: [OnceLock<Result<EliminationTemplate, String>>; 3] =
+pub(crate) fn template(kind: Template) -> Result<&'static EliminationTemplate, BezoutianError> {
+    static TEMPLATES: [OnceLock<Result<EliminationTemplate, BezoutianError>>; 3] =
         [const { OnceLock::new() }; 3];
-    TEMPLATES[kind as usize]
+    TEMPLATES[kind.index()]
         .get_or_init(|| {
-            let d = data(kind);
+            let d = kind.data();
             let ex = |m: &[u8; 6]| m.iter().map(|&e| u32::from(e)).collect::<Vec<u32>>();
             let cubic: Vec<Vec<u32>> = d.support_cubic.iter().map(ex).collect();
             let mut supports = vec![d.support_quadric.iter().map(ex).collect::<Vec<_>>()];
@@ -125,7 +83,6 @@ pub(crate) fn template(kind: Kind) -> Result<&'static EliminationTemplate, Strin
             let redundant: Vec<Vec<u32>> = d.redundant.iter().map(ex).collect();
             EliminationTemplate::new(6, supports, rows, basis, d.action)
                 .and_then(|t| t.with_redundant(&redundant))
-                .map_err(|e| e.to_string())
         })
         .as_ref()
         .map_err(Clone::clone)
@@ -185,12 +142,14 @@ fn onto_plane(n: &Vector3<f64>, turn: f64) -> UnitQuaternion<f64> {
 
 /// The attempts for a platform: (template, base pre-rotation, platform pre-rotation). A planar
 /// attempt's rotations first turn the planes onto z = 0.
-pub(crate) fn attempts(target: &Params) -> Vec<(Kind, UnitQuaternion<f64>, UnitQuaternion<f64>)> {
+pub(crate) fn attempts(
+    target: &Params,
+) -> Vec<(Template, UnitQuaternion<f64>, UnitQuaternion<f64>)> {
     let (na, fa) = flatness(&target.a);
     let (nb, fb) = flatness(&target.b);
     let general = [
-        (Kind::General, rotation(0), rotation(1)),
-        (Kind::General, rotation(2), rotation(3)),
+        (Template::General, rotation(0), rotation(1)),
+        (Template::General, rotation(2), rotation(3)),
     ];
     // two attempts of the template that fits, with other rotations: the second finds roots the
     // first lost to an ill-conditioned eigenvector (the attempts pool their roots). For a
@@ -202,20 +161,20 @@ pub(crate) fn attempts(target: &Params) -> Vec<(Kind, UnitQuaternion<f64>, UnitQ
     } else if fa <= FLAT {
         vec![
             (
-                Kind::PlanarBoth,
+                Template::PlanarBoth,
                 onto_plane(&na, 0.37),
                 onto_plane(&nb, 0.83),
             ),
             (
-                Kind::PlanarBoth,
+                Template::PlanarBoth,
                 onto_plane(&na, 1.91),
                 onto_plane(&nb, 2.64),
             ),
         ]
     } else {
         vec![
-            (Kind::PlanarPlatform, rotation(0), onto_plane(&nb, 0.83)),
-            (Kind::PlanarPlatform, rotation(2), onto_plane(&nb, 2.64)),
+            (Template::PlanarPlatform, rotation(0), onto_plane(&nb, 0.83)),
+            (Template::PlanarPlatform, rotation(2), onto_plane(&nb, 2.64)),
         ]
     };
     if fb > EXACTLY_FLAT {
@@ -304,12 +263,12 @@ fn dense_index(m: &[u8; 6]) -> Option<usize> {
 
 /// The coefficients of `f₀..f₅` on the supports of template `kind`, for pre-rotated data.
 pub(crate) fn coefficients(
-    kind: Kind,
+    kind: Template,
     a: &[Vector3<f64>; 6],
     b: &[Vector3<f64>; 6],
     l2: &[f64; 6],
 ) -> Vec<Vec<f64>> {
-    let d = data(kind);
+    let d = kind.data();
     let mut out = Vec::with_capacity(6);
     out.push(
         d.support_quadric
@@ -332,12 +291,12 @@ pub(crate) fn coefficients(
 /// Candidates (Study parameters of the normalised frames, not yet on the patch) from template
 /// `kind` with base and platform pre-rotations `p` and `q`. For the planar template the
 /// rotated platform is flattened onto z = 0 (the caller refines on the exact equations).
-pub(crate) fn candidates(
+fn candidates(
     target: &Params,
-    kind: Kind,
+    kind: Template,
     p: UnitQuaternion<f64>,
     q: UnitQuaternion<f64>,
-) -> Result<Vec<[C; N]>, String> {
+) -> Result<Vec<[C; N]>, BezoutianError> {
     let t = template(kind)?;
     let (pm, qm): (Matrix3<f64>, Matrix3<f64>) = (
         p.to_rotation_matrix().into_inner(),
@@ -346,15 +305,13 @@ pub(crate) fn candidates(
     let re = |v: &[C; 3]| Vector3::new(v[0].re, v[1].re, v[2].re);
     let a: [Vector3<f64>; 6] = std::array::from_fn(|i| pm * re(&target.a[i]));
     let flat = |v: Vector3<f64>, yes: bool| if yes { Vector3::new(v.x, v.y, 0.0) } else { v };
-    let a: [Vector3<f64>; 6] = std::array::from_fn(|i| flat(a[i], kind == Kind::PlanarBoth));
+    let a: [Vector3<f64>; 6] = std::array::from_fn(|i| flat(a[i], kind == Template::PlanarBoth));
     let b: [Vector3<f64>; 6] =
-        std::array::from_fn(|i| flat(qm * re(&target.b[i]), kind != Kind::General));
+        std::array::from_fn(|i| flat(qm * re(&target.b[i]), kind != Template::General));
     let l2: [f64; 6] = std::array::from_fn(|i| target.l2[i].re);
     let coeffs = coefficients(kind, &a, &b, &l2);
     let refs: Vec<&[f64]> = coeffs.iter().map(Vec::as_slice).collect();
-    let solve = t
-        .solve(&refs, &TemplateOptions::default())
-        .map_err(|e| e.to_string())?;
+    let solve = t.solve(&refs, &TemplateOptions::default())?;
     // R' = P R Qᵀ in the pre-rotated frames: R = Pᵀ R' Q, position Pᵀ t'
     let cq = |u: &UnitQuaternion<f64>| -> Quat { [u.w, u.i, u.j, u.k].map(|x| C::new(x, 0.0)) };
     let (pq, qq) = (cq(&p), cq(&q));
@@ -377,12 +334,111 @@ pub(crate) fn candidates(
 }
 
 /// Study parameters `w` scaled onto the patch `c·w = 1` (`None` when `c·w` vanishes).
-pub(crate) fn on_patch(w: &[C; N], patch: &[C; N]) -> Option<[C; N]> {
+fn on_patch(w: &[C; N], patch: &[C; N]) -> Option<[C; N]> {
     let s: C = w.iter().zip(patch).map(|(x, c)| x * c).sum();
     if s.norm() <= 1e-300 {
         return None;
     }
     Some(w.map(|x| x / s))
+}
+
+/// Newton steps from an eigenpair of the template. Most candidates are accurate to ~1e-8 and
+/// are at rounding level after two or three steps; a few start far off (a root with large
+/// coordinates, read from an ill-conditioned eigenvector) and wander before converging
+/// quadratically: with 12 steps, 2 of 150 random platforms kept a root at 1e-12 relative
+/// residual instead of 1e-14 (`examples/stress.rs`); with 30, none. Spurious candidates stop
+/// early (a singular Jacobian) or end unconverged and are dropped.
+const ELIMINATION_NEWTON: usize = 30;
+
+/// Plain Newton on the Study system from a template candidate (no contraction test: a
+/// candidate that converges to a root found already is a duplicate, removed by the caller, and
+/// the count then falls short of 40 — never a false certificate). Accepted when the end point is
+/// finite, nonsingular and at the equations' rounding floor.
+fn refine(target: &Params, patch: &[C; N], mut w: [C; N]) -> Option<[C; N]> {
+    // the iterate with the smallest residual: at the rounding floor Newton's last steps jitter
+    let mut best: Option<(f64, [C; N])> = None;
+    let mut converged = false;
+    for _ in 0..=ELIMINATION_NEWTON {
+        let e = study::eval(target, patch, &w, None);
+        let r = study::norm_inf(&e.f);
+        if !r.is_finite() {
+            break;
+        }
+        if best.is_none_or(|(b, _)| r < b) {
+            best = Some((r, w));
+        }
+        if converged {
+            break;
+        }
+        let dx = study::solve(e.jac, e.f.map(|x| -x))?;
+        for (wi, d) in w.iter_mut().zip(&dx) {
+            *wi += d;
+        }
+        let size = study::norm_inf(&dx) / (1.0 + study::norm_inf(&w));
+        converged = size <= END_TOLERANCE;
+    }
+    let (r, w) = best?;
+    let floor = RESIDUAL_FLOOR * study::norm_inf(&w).powi(2).max(1.0);
+    (is_finite_pose(&w)
+        && r <= floor
+        && study::pivot_ratio(study::eval(target, patch, &w, None).jac) >= SINGULAR_PIVOT)
+        .then_some(w)
+}
+
+/// The 40 roots by the elimination template, as certified simple endpoints, or why not (then
+/// the homotopy runs). Tries the [`attempts`] in turn; every root kept is a certified simple root
+/// of the exact equations, whichever attempt found it, so the attempts pool their roots.
+pub(crate) fn solve(target: &Params, patch: &[C; N]) -> Result<Found, EliminationFailure> {
+    let mut roots: Vec<[C; N]> = Vec::with_capacity(ASSEMBLY_MODES);
+    let mut tried = Vec::new();
+    for (kind, p, q) in attempts(target) {
+        let candidates = match candidates(target, kind, p, q) {
+            Ok(c) => c,
+            Err(e) => {
+                tried.push(Attempt {
+                    template: kind,
+                    outcome: AttemptOutcome::Refused(e),
+                });
+                continue;
+            }
+        };
+        let before = roots.len();
+        let refined = candidates
+            .iter()
+            .filter_map(|w| on_patch(w, patch).and_then(|w| refine(target, patch, w)));
+        for w in refined {
+            if roots.iter().all(|r| root_distance(r, &w) >= SIMPLE_GROUP) {
+                roots.push(w);
+            }
+        }
+        match roots.len() {
+            ASSEMBLY_MODES => {
+                return Ok(Found {
+                    ends: roots.into_iter().map(End::Simple).collect(),
+                    route: Route::Elimination,
+                    paths: 0,
+                    rounds: 0,
+                });
+            }
+            n if n > ASSEMBLY_MODES => {
+                return Err(EliminationFailure::TooMany {
+                    found: n,
+                    template: kind,
+                });
+            }
+            n => tried.push(Attempt {
+                template: kind,
+                outcome: AttemptOutcome::Roots {
+                    new: n - before,
+                    total: n,
+                },
+            }),
+        }
+    }
+    Err(EliminationFailure::TooFew {
+        certified: roots.len(),
+        attempts: tried,
+    })
 }
 
 #[cfg(test)]
@@ -436,7 +492,7 @@ mod tests {
         (a, b, l2, x)
     }
 
-    const KINDS: [Kind; 3] = [Kind::General, Kind::PlanarPlatform, Kind::PlanarBoth];
+    const KINDS: [Template; 3] = Template::ALL;
 
     #[test]
     fn a_planted_pose_satisfies_the_six_equations() {
@@ -444,7 +500,7 @@ mod tests {
             let (mut a, mut b, _, x) = sample();
             flatten(kind, &mut a, &mut b);
             let (a, b, l2, x) = with_lengths(a, b, x);
-            let d = data(kind);
+            let d = kind.data();
             let c = coefficients(kind, &a, &b, &l2);
             let (f0, s0) = eval(d.support_quadric, &c[0], &x);
             assert!(f0.abs() <= 1e-14 * s0, "f0 = {f0}");
@@ -461,11 +517,11 @@ mod tests {
         }
     }
 
-    fn flatten(kind: Kind, a: &mut [Vector3<f64>; 6], b: &mut [Vector3<f64>; 6]) {
-        for v in b.iter_mut().filter(|_| kind != Kind::General) {
+    fn flatten(kind: Template, a: &mut [Vector3<f64>; 6], b: &mut [Vector3<f64>; 6]) {
+        for v in b.iter_mut().filter(|_| kind != Template::General) {
             v.z = 0.0;
         }
-        for v in a.iter_mut().filter(|_| kind == Kind::PlanarBoth) {
+        for v in a.iter_mut().filter(|_| kind == Template::PlanarBoth) {
             v.z = 0.0;
         }
     }
@@ -485,7 +541,7 @@ mod tests {
         for kind in KINDS {
             let (mut a, mut b, l2, _) = sample();
             flatten(kind, &mut a, &mut b);
-            let d = data(kind);
+            let d = kind.data();
             for i in 1..6 {
                 let dense = cubic_dense(&a[i], &b[i], l2[0], l2[i]);
                 for (k, v) in dense.iter().enumerate() {
@@ -503,7 +559,7 @@ mod tests {
     fn the_templates_are_square_after_dropping_their_redundant_columns() {
         for kind in KINDS {
             let t = template(kind).unwrap();
-            let d = data(kind);
+            let d = kind.data();
             let (rows, cols) = t.shape();
             assert_eq!(rows, d.rows.len());
             assert_eq!(cols - t.basis_size(), rows);
@@ -522,7 +578,7 @@ mod tests {
             l2: l2.map(|x| C::new(x, 0.0)),
         };
         let general = attempts(&params(&b));
-        assert!(general.iter().all(|(k, _, _)| *k == Kind::General));
+        assert!(general.iter().all(|(k, _, _)| *k == Template::General));
         // tilt the platform's plane: the planar attempt turns it back onto z = 0
         let tilt = rotation(2);
         for v in &mut b {
@@ -530,12 +586,16 @@ mod tests {
             *v = tilt * *v;
         }
         let planar = attempts(&params(&b));
-        assert_eq!(planar[0].0, Kind::PlanarPlatform);
+        assert_eq!(planar[0].0, Template::PlanarPlatform);
         let q = planar[0].2;
         for v in &b {
             assert!((q * v).z.abs() < 1e-12);
         }
-        assert!(planar.iter().all(|(k, _, _)| *k == Kind::PlanarPlatform));
+        assert!(
+            planar
+                .iter()
+                .all(|(k, _, _)| *k == Template::PlanarPlatform)
+        );
         // the pre-rotations of the two general attempts differ
         let (g0, g1) = (&general[0], &general[1]);
         assert!(g0.1.angle_to(&g1.1) > 0.5 && g0.2.angle_to(&g1.2) > 0.5);

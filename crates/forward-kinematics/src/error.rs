@@ -1,6 +1,9 @@
 //! Typed errors of the forward kinematics.
 
+use bezoutian::BezoutianError;
 use platform_model::Num;
+
+use crate::templates::Template;
 
 /// Why a forward-kinematics request was refused or failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -17,12 +20,14 @@ pub enum FkError {
         /// The value given.
         value: f64,
     },
-    /// The platform has no finite set of assembly modes (e.g. all platform or all base points on
-    /// one line: the rotation about that line is free).
-    #[error("degenerate platform: {reason}")]
+    /// The platform has no finite set of assembly modes: all six base or all six platform points
+    /// on one line, so the rotation about that line is free.
+    #[error(
+        "degenerate platform: all six {side} points lie on one line: the rotation about it is undetermined"
+    )]
     DegeneratePlatform {
-        /// What is degenerate.
-        reason: String,
+        /// Which points: `"base"` or `"platform"`.
+        side: &'static str,
     },
     /// The assembly modes are not isolated: `lone_singular` homotopy paths end at singular points
     /// that no other path reaches, which an isolated root of multiplicity m never does (exactly m
@@ -59,12 +64,95 @@ pub enum FkError {
     /// [`crate::Method::Elimination`] was asked for and the elimination template did not certify
     /// 40 distinct simple roots (a special platform, lengths at a singularity, modes at
     /// infinity; [`crate::Method::Auto`] then runs the homotopy).
-    #[error("the elimination did not certify every assembly mode: {reason}")]
+    #[error("the elimination did not certify every assembly mode: {failure}")]
     EliminationUncertified {
-        /// What the template gave.
-        reason: String,
+        /// What the templates gave.
+        failure: EliminationFailure,
     },
-    /// The start system data is inconsistent (should never happen: it is checked by the tests).
-    #[error("start system: {0}")]
-    StartSystem(String),
+    /// The stored start system does not hold 40 roots (should never happen: it is checked by the
+    /// tests).
+    #[error("start system: {stored} roots stored instead of {expected}")]
+    StartSystem {
+        /// Roots stored.
+        stored: usize,
+        /// Roots a start system must have.
+        expected: usize,
+    },
+}
+
+/// Why the elimination did not certify the 40 assembly modes (then [`crate::Method::Auto`] runs
+/// the homotopy, and [`crate::Assembly::elimination_note`] keeps this).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum EliminationFailure {
+    /// Every attempt ran and fewer than 40 distinct simple roots were certified (a special
+    /// platform, lengths at a singularity, modes at infinity, or roots lost to ill-conditioned
+    /// eigenvectors).
+    #[error(
+        "the elimination certified {certified} of 40 roots ({})",
+        list(attempts)
+    )]
+    TooFew {
+        /// Distinct simple roots certified, pooled over the attempts.
+        certified: usize,
+        /// What each attempt gave, in order.
+        attempts: Vec<Attempt>,
+    },
+    /// An attempt brought the count above 40: two distinct roots are closer than the grouping
+    /// distance (so no count can be certified).
+    #[error(
+        "{found} distinct simple roots after the {template}, more than the 40 a platform can have: roots closer than the grouping distance"
+    )]
+    TooMany {
+        /// Distinct simple roots counted.
+        found: usize,
+        /// The attempt that went above 40.
+        template: Template,
+    },
+}
+
+/// One attempt of the elimination: a template with its pre-rotations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Attempt {
+    /// The template tried.
+    pub template: Template,
+    /// What it gave.
+    pub outcome: AttemptOutcome,
+}
+
+/// What one attempt of the elimination gave.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum AttemptOutcome {
+    /// The template refused the instance (a singular elimination, every digit lost).
+    Refused(BezoutianError),
+    /// Its candidates, refined, gave `new` distinct simple roots not found before: `total`
+    /// after it.
+    Roots {
+        /// Roots this attempt added.
+        new: usize,
+        /// Roots certified so far.
+        total: usize,
+    },
+}
+
+impl std::fmt::Display for Attempt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.outcome {
+            AttemptOutcome::Refused(e) => write!(f, "{}: {e}", self.template),
+            AttemptOutcome::Roots { new, total } => write!(
+                f,
+                "{}: {new} new distinct simple roots, {total} in all",
+                self.template
+            ),
+        }
+    }
+}
+
+fn list(attempts: &[Attempt]) -> String {
+    attempts
+        .iter()
+        .map(Attempt::to_string)
+        .collect::<Vec<_>>()
+        .join("; ")
 }

@@ -29,7 +29,7 @@
 //! `|t|² = ℓ₁²` and legs 2..6 (times `N = 1 + a² + b² + c²`, with `|t|²` replaced by `ℓ₁²`)
 //! are cubics, linear in `t`: six equations in six unknowns with exactly 40 affine roots. A
 //! `bezoutian::EliminationTemplate` — 485 products `m·fᵢ` of the equations, found once over a
-//! prime field (`research/template.py`) — reduces them by one sparse LU to a 50×50 action
+//! prime field (`tools/template.py`, data in `src/templates/`) — reduces them by one sparse LU to a 50×50 action
 //! matrix for the multiplication by `a`, whose eigenvectors hold the 40 roots (10 eigenpairs
 //! are spurious). Planar platforms and planar base-and-platform designs make that elimination
 //! singular; they get templates of their own (477 and 423 rows). Frames are pre-rotated by fixed
@@ -49,7 +49,7 @@
 //! along the straight segment of parameters from the stored platform to the target (the
 //! discriminant is a complex hypersurface, so a segment from a random complex point misses it
 //! with probability one), by a Runge–Kutta predictor and a contracting Newton corrector
-//! (`track.rs`), then polished by Newton. **Certification:** every endpoint's residual is
+//! (`homotopy/path.rs`), then polished by Newton. **Certification:** every endpoint's residual is
 //! computed on the original length equations; endpoints that coincide at a *nonsingular* root
 //! (a path jumped) or paths that failed are re-tracked through a random complex detour; the
 //! result is `Complete` only when 40 paths end at 40 pairwise-distinct roots (or at singular
@@ -94,7 +94,7 @@
 //! - E. Martyushev, *Forward kinematics of a general Stewart–Gough platform by elimination
 //!   templates*, Mechanism and Machine Theory (2025): that an elimination template of a few hundred rows exists for this
 //!   problem (his: 293 × 362, a 69×69 action matrix) and the quaternion-and-translation
-//!   unknowns; our templates were found independently (`research/template.py`).
+//!   unknowns; our templates were found independently (`tools/template.py`).
 //! - M. Byröd, K. Josephson, K. Åström, *Fast and stable polynomial equation solving and its
 //!   application to computer vision*, IJCV 84 (2009): the action-matrix template with a basis
 //!   chosen from the permissible monomials.
@@ -112,29 +112,25 @@
 //! - `num-complex`: complex roots.
 //! - `thiserror`: the typed [`FkError`].
 //!
-//! The 8×8 complex solves of the tracker and of the refinement are a hand-written partially
-//! pivoted elimination on stack arrays (no allocation in the inner loop).
+//! The 8×8 complex solves of the tracker and of the refinement are the crate's one LU, a
+//! partially pivoted elimination on stack arrays (no allocation in the inner loop; nalgebra's
+//! `LU` measured 1.7× slower with the pivots read back, `study.rs`).
 #![deny(missing_docs)]
 
+mod certify;
 mod elimination;
 mod error;
-mod newton;
+mod homotopy;
 mod quat;
 mod reference;
 mod solve;
-mod start;
-mod start_data;
-mod system;
-#[rustfmt::skip]
-mod template_data;
-#[rustfmt::skip]
-mod template_planar_both_data;
-#[rustfmt::skip]
-mod template_planar_data;
-mod track;
+mod study;
+mod templates;
+mod tracking;
 
-pub use error::FkError;
-pub use newton::{TrackOptions, TrackTermination, Tracked, platform_radius, track};
+pub use error::{Attempt, AttemptOutcome, EliminationFailure, FkError};
+pub use homotopy::{ASSEMBLY_MODES, MonodromyReport, StartSystem, generate_start_system};
 pub use reference::dietmaier_1998;
 pub use solve::{Assembly, Method, Route, Solution, SolveOptions, SolveTermination, solve_all};
-pub use start::{ASSEMBLY_MODES, MonodromyReport, StartSystem, generate_start_system};
+pub use templates::Template;
+pub use tracking::{TrackOptions, TrackTermination, Tracked, platform_radius, track};

@@ -1,9 +1,12 @@
-"""Finds the elimination templates of src/elimination.rs and writes src/template_data.rs.
+"""Finds the elimination templates of src/elimination.rs and writes src/templates/*.rs.
 
-    pip install python-flint
-    python3 research/template.py                     # from crates/forward-kinematics; ~70 s
-    python3 research/template.py --planar-platform   # src/template_planar_data.rs
-    python3 research/template.py --planar-both       # src/template_planar_both_data.rs
+    pip install python-flint                        # 0.9.0 wrote the shipped files
+    python3 tools/template.py                       # src/templates/general.rs; ~2-3 min
+    python3 tools/template.py --planar-platform     # src/templates/planar_platform.rs
+    python3 tools/template.py --planar-both         # src/templates/planar_both.rs
+    python3 tools/template.py [--planar-...] OUT    # write OUT instead (to compare)
+
+Run from crates/forward-kinematics (or anywhere: the default output is found from this file).
 
 `--planar-platform` makes the instance's platform points planar (b_i = (x, y, 0)): the common
 design, for which the general template's elimination is singular (its products have rank
@@ -51,9 +54,9 @@ BOTH = "--planar-both" in sys.argv
 PLANAR = "--planar-platform" in sys.argv or BOTH
 FLAG = "--planar-both" if BOTH else "--planar-platform" if PLANAR else ""
 ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
-OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src",
-                   {"": "template_data.rs", "--planar-platform": "template_planar_data.rs",
-                    "--planar-both": "template_planar_both_data.rs"}[FLAG])
+OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src", "templates",
+                   {"": "general.rs", "--planar-platform": "planar_platform.rs",
+                    "--planar-both": "planar_both.rs"}[FLAG])
 
 
 def inv(x):
@@ -280,7 +283,7 @@ def main():
         "//! The elimination template of `elimination.rs`"
         + (" for planar base and platform (`a_i = (x, y, 0)`, `b_i = (x, y, 0)`)" if BOTH
            else " for a planar platform (`b_i = (x, y, 0)`)" if PLANAR else "")
-        + ", written by `research/template.py`" + (" " + FLAG if FLAG else "")
+        + ", written by `tools/template.py`" + (" " + FLAG if FLAG else "")
         + " (do not edit).\n",
         "//! Exponents are of `(a, b, c, u, v, w)`; equation 0 is leg 1, equations 1..5 legs"
         " 2..6.\n\n",

@@ -1,4 +1,4 @@
-//! The elimination template of `elimination.rs` for a planar platform (`b_i = (x, y, 0)`), written by `research/template.py` --planar-platform (do not edit).
+//! The elimination template of `elimination.rs` for a planar platform (`b_i = (x, y, 0)`), written by `tools/template.py` --planar-platform (do not edit).
 //! Exponents are of `(a, b, c, u, v, w)`; equation 0 is leg 1, equations 1..5 legs 2..6.
 
 /// Monomials of `f₀ = u² + v² + w² − ℓ₁²`.

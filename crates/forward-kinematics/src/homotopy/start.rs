@@ -1,14 +1,14 @@
 //! The start system of the parameter homotopy: one generic complex platform with its 40 roots.
 //!
 //! Made once by [`generate_start_system`] (monodromy, see the crate docs) and stored in
-//! `start_data.rs`; `examples/start_system.rs` regenerates that file, and the tests check every
-//! stored root by its residual, its distinctness and a nonsingular Jacobian.
+//! `start_data.rs` beside this file; `examples/start_system.rs` regenerates that file, and the
+//! tests check every stored root by its residual, its distinctness and a nonsingular Jacobian.
 
 use num_complex::Complex64 as C;
 
+use super::path::{self, PathEnd, Steps};
 use crate::quat;
-use crate::system::{self, N, Params};
-use crate::track::{self, PathEnd, Steps};
+use crate::study::{self, N, Params, root_distance};
 
 /// Number of assembly modes of a general 6-6 platform (Ronga–Lazard–Mourrain).
 pub const ASSEMBLY_MODES: usize = 40;
@@ -99,12 +99,6 @@ fn planted(rng: &mut Rng) -> (Params, [C; N]) {
     (p, [q[0], q[1], q[2], q[3], h[0], h[1], h[2], h[3]])
 }
 
-/// Distance between two roots as points of ℙ⁷ (both on the same patch).
-pub(crate) fn root_distance(x: &[C; N], y: &[C; N]) -> f64 {
-    let d: [C; N] = std::array::from_fn(|i| x[i] - y[i]);
-    system::norm_inf(&d) / (1.0 + system::norm_inf(x).max(system::norm_inf(y)))
-}
-
 /// Roots closer than this (relative) are the same root.
 pub(crate) const SAME_ROOT: f64 = 1e-8;
 
@@ -138,7 +132,7 @@ pub fn generate_start_system(seed: u64, max_loops: usize) -> (StartSystem, Monod
             let mut cur = w;
             let mut ok = true;
             for (a, b) in [(&params, &p1), (&p1, &p2), (&p2, &params)] {
-                match track::track(a, b, &patch, cur, &steps) {
+                match path::track(a, b, &patch, cur, &steps) {
                     PathEnd::Reached {
                         w, converged: true, ..
                     } => cur = w,
@@ -171,7 +165,7 @@ pub fn generate_start_system(seed: u64, max_loops: usize) -> (StartSystem, Monod
 impl StartSystem {
     /// The stored start system (see `start_data.rs`).
     pub fn stored() -> StartSystem {
-        let d = &crate::start_data::DATA;
+        let d = &super::start_data::DATA;
         let mut k = 0;
         let mut next = || {
             let c = C::new(d[k], d[k + 1]);
@@ -213,7 +207,7 @@ impl StartSystem {
     pub fn max_residual(&self) -> f64 {
         self.roots
             .iter()
-            .map(|w| system::norm_inf(&system::eval(&self.params, &self.patch, w, None).f))
+            .map(|w| study::norm_inf(&study::eval(&self.params, &self.patch, w, None).f))
             .fold(0.0, f64::max)
     }
 
@@ -231,8 +225,8 @@ impl StartSystem {
     /// Whether every root has a nonsingular Jacobian (so each is simple).
     pub fn all_simple(&self) -> bool {
         self.roots.iter().all(|w| {
-            let e = system::eval(&self.params, &self.patch, w, None);
-            system::solve(e.jac, e.f).is_some()
+            let e = study::eval(&self.params, &self.patch, w, None);
+            study::solve(e.jac, e.f).is_some()
         })
     }
 

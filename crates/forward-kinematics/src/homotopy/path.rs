@@ -10,7 +10,7 @@
 
 use num_complex::Complex64 as C;
 
-use crate::system::{self, N, Params};
+use crate::study::{self, N, Params};
 
 /// Relative size of the last Newton correction at which a point is on the path: 1e-8 keeps every
 /// point far closer to its own path than to any other (roots of the test platforms are ≥ 1e-4
@@ -82,8 +82,8 @@ pub(crate) enum PathEnd {
 }
 
 fn velocity(p: &Params, d: &Params, c: &[C; N], w: &[C; N]) -> Option<[C; N]> {
-    let e = system::eval(p, c, w, Some(d));
-    system::solve(e.jac, e.ft.map(|x| -x))
+    let e = study::eval(p, c, w, Some(d));
+    study::solve(e.jac, e.ft.map(|x| -x))
 }
 
 fn axpy(w: &[C; N], s: f64, k: &[C; N]) -> [C; N] {
@@ -112,10 +112,10 @@ fn newton_first(
     let mut last = f64::INFINITY;
     let mut first = None;
     for _ in 0..iterations {
-        let e = system::eval(p, c, &w, None);
-        let dx = system::solve(e.jac, e.f.map(|x| -x))?;
+        let e = study::eval(p, c, &w, None);
+        let dx = study::solve(e.jac, e.f.map(|x| -x))?;
         w = axpy(&w, 1.0, &dx);
-        let size = system::norm_inf(&dx) / (1.0 + system::norm_inf(&w));
+        let size = study::norm_inf(&dx) / (1.0 + study::norm_inf(&w));
         if !size.is_finite() {
             return None;
         }
@@ -183,9 +183,8 @@ pub(crate) fn track(ps: &Params, pe: &Params, c: &[C; N], w0: [C; N], steps: &St
             // equations vanish to rounding. The equations are quadrics with O(1) coefficients
             // (the normalisation), so their rounding level grows like |w|²: a root with
             // coordinates of 100 (complex modes far from the robot) has residuals of ~1e-11.
-            let scale = system::norm_inf(&wf).max(1.0).powi(2);
-            let small =
-                system::norm_inf(&system::eval(pe, c, &wf, None).f) <= RESIDUAL_FLOOR * scale;
+            let scale = study::norm_inf(&wf).max(1.0).powi(2);
+            let small = study::norm_inf(&study::eval(pe, c, &wf, None).f) <= RESIDUAL_FLOOR * scale;
             PathEnd::Reached {
                 w: if converged || small { wf } else { w },
                 converged: converged || small,

@@ -177,8 +177,16 @@ fn l1(x: C) -> f64 {
     x.re.abs() + x.im.abs()
 }
 
-/// Gaussian elimination with partial pivoting in place; returns the smallest pivot over the
-/// largest entry (`l1` norms), 0 for a singular or non-finite matrix.
+/// Gaussian elimination with partial pivoting in place (the crate's one LU: the 8×8 complex
+/// solves of the path tracker, the refinement of template candidates and the singularity test
+/// of endpoints); returns the smallest pivot over the largest entry (`l1` norms), 0 for a
+/// singular or non-finite matrix.
+///
+/// Written out on stack arrays rather than nalgebra's `LU` of an `SMatrix<Complex64, 8, 8>`:
+/// measured (release, 2 × 10⁵ solves of a Study Jacobian) nalgebra's factorisation and solve
+/// alone take 1.1× as long, and 1.7× once the pivots are read back (its packed factors are only
+/// reachable through a copy, `LU::u`), which the tracker needs at every step; the homotopy makes
+/// 13 500 such solves per request.
 fn eliminate(a: &mut [[C; N]; N], mut b: Option<&mut [C; N]>) -> f64 {
     let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(l1(*x)));
     if scale == 0.0 || !scale.is_finite() {
@@ -252,6 +260,21 @@ pub(crate) fn norm_inf(x: &[C; N]) -> f64 {
     // max |xᵢ| as √(max |xᵢ|²): one square root instead of eight `hypot` calls (the roots'
     // coordinates are far from overflowing a square)
     x.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr())).sqrt()
+}
+
+/// Distance between two roots as points of ℙ⁷ (both on the same patch).
+pub(crate) fn root_distance(x: &[C; N], y: &[C; N]) -> f64 {
+    let d: [C; N] = std::array::from_fn(|i| x[i] - y[i]);
+    norm_inf(&d) / (1.0 + norm_inf(x).max(norm_inf(y)))
+}
+
+/// Whether `w` is a finite pose: the rotation part does not vanish (the Study system has a
+/// spurious component `q = 0, h·h = 0` at infinity). Paths towards it are stopped by the tracker
+/// with |q|/|h| ≈ 1e-7; finite modes of a platform of unit size have |q|/|h| of order 1.
+pub(crate) fn is_finite_pose(w: &[C; N]) -> bool {
+    let q = w[..4].iter().fold(0.0f64, |m, x| m.max(x.norm()));
+    let h = w[4..].iter().fold(0.0f64, |m, x| m.max(x.norm()));
+    q.is_finite() && h.is_finite() && q > 1e-4 * h
 }
 
 #[cfg(test)]
