@@ -27,45 +27,67 @@
 //! combination of the equations, which vanish at `p`. So the roots are among the eigenpairs of
 //! `A`, and a root's coordinates are the ratios `b_{x_j} / b_1` of its eigenvector. When `|B|`
 //! exceeds the number of roots, the extra eigenpairs are *spurious*: they satisfy no equation,
-//! and the caller removes them by substituting (`TemplateRoot::residual`). Nothing here
-//! depends on how the template was found; the crate's tests plant roots in random systems and
-//! recover them, and `forward-kinematics` ships a template for the Gough–Stewart platform
-//! (found offline by elimination over a prime field, see its `research/template.py`).
+//! and [`TemplateRoot::residual`] (the backward error of the original equations at the
+//! candidate) tells them apart. Nothing here depends on how the template was found; the
+//! crate's tests plant roots in random systems and recover them, and `forward-kinematics` ships
+//! templates for the Gough–Stewart platform (found offline by elimination over a prime field,
+//! its `tools/template.py`).
 //!
 //! ## Numerics
 //!
 //! The rows are normalised to unit 2-norm. A square `[M_E | M_R]` (after
 //! [`EliminationTemplate::with_redundant`]) is factored by faer's supernodal sparse LU with
 //! partial pivoting (the symbolic analysis — a fill-reducing column order — once per template,
-//! the numeric workspaces pooled across solves); a template with more rows than columns by dense
-//! Householder QR (least squares on a system consistent at the roots). A probe measures the
-//! digits lost: `z` solves `M z = M x` for a fixed `x`, and `‖z − x‖ / ‖x‖ ≈ κ ε`
-//! ([`TemplateSolve::elimination_error`], refused above [`TemplateOptions::max_elimination_error`]).
-//! The action matrix is balanced (Parlett–Reinsch) before faer's eigensolver; each eigenpair is
-//! checked by its backward error `‖A v − λ v‖ / (‖A‖_F ‖v‖)`, and when one misses
-//! [`TemplateOptions::residual_tol`] the checked QZ of [`crate::generalized_eigen_checked`] on
-//! `(A, I)` is used instead. A root's coordinates are read as `v[x_j β] / v[β]` over the basis
-//! pair with the largest `|v[β]|`: a root far from the origin has an eigenvector dominated by
-//! its high-degree entries, and `v[x_j] / v[1]` would lose its digits.
+//! the numeric workspaces pooled across solves). Only the `R` rows of the solution are needed,
+//! so `T` is computed through the transpose: `Z` solves `[M_E | M_R]ᵀ Z = E_R` (the unit vectors
+//! of the `R` columns, `|R|` right-hand sides instead of `|B|`), then `T = Zᵀ M_B`. A template
+//! with more rows than columns is reduced by dense Householder QR (least squares on a system
+//! consistent at the roots). A probe measures the digits lost: `z` solves `Mᵀ z = Mᵀ x` (`M z =
+//! M x` for the QR route) for a fixed `x`, and `‖z − x‖ / ‖x‖ ≈ κ ε`
+//! ([`TemplateSolve::elimination_error`], refused above
+//! [`TemplateOptions::max_elimination_error`]). The action matrix is balanced (Parlett–Reinsch)
+//! before faer's eigensolver; each eigenpair is checked by its backward error
+//! `‖A v − λ v‖ / (‖A‖_F ‖v‖)`, and when one misses [`TemplateOptions::residual_tol`] the
+//! checked QZ of [`crate::generalized_eigen_checked`] on `(A, I)` is used instead. A root's
+//! coordinates are read as `v[x_j β] / v[β]` over the basis pair with the largest `|v[β]|`: a
+//! root far from the origin has an eigenvector dominated by its high-degree entries, and
+//! `v[x_j] / v[1]` would lose its digits.
+//!
+//! ## Polishing
+//!
+//! The candidates carry the eigenvector's rounding, amplified by the elimination's condition
+//! (typically 1e-10..1e-7 relative). [`TemplateOptions::newton_steps`] Newton steps on the
+//! *original* equations (square systems: as many equations as unknowns) remove it; a step is
+//! kept only when it lowers the backward error, so a candidate never gets worse (a spurious
+//! one stays spurious). [`TemplateRoot::residual`] is that backward error,
+//! `max_i |f_i(x)| / Σ_t |c_t| Π_k max(1, |x_k|)^{e_k}`, at the returned point: about `ε` at a
+//! root, of order one at a spurious candidate.
 
 use std::collections::HashMap;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
-use faer::Mat;
-use std::sync::Mutex;
-
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::solvers::SolveLstsq;
 use faer::sparse::linalg::lu::{NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, Par};
+use faer::{Conj, Mat, Par};
 use num_complex::Complex64;
 
 use crate::error::BezoutianError;
+use crate::eval::System;
+use crate::multi::MultiPoly;
 use crate::pencil::{PencilOptions, generalized_eigen_checked};
 
-/// Tolerances of [`EliminationTemplate::solve`].
+/// Tolerances and polishing of [`EliminationTemplate::solve`].
+///
+/// Built from [`Default`] and the setters (the struct may gain fields):
+///
+/// ```
+/// let opts = bezoutian::TemplateOptions::default().newton_steps(2).residual_tol(1e-10);
+/// assert_eq!(opts.newton_steps, 2);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct TemplateOptions {
     /// Every eigenpair of the action matrix must have backward error
     /// `‖A v − λ v‖ / (‖A‖_F ‖v‖) <= residual_tol`. Default `1e-9`, as
@@ -76,6 +98,14 @@ pub struct TemplateOptions {
     /// Newton to be sure of converging to the root they stand for (a non-generic instance for
     /// which the template does not reduce `R`, e.g. a coefficient that vanishes).
     pub max_elimination_error: f64,
+    /// Newton steps on the original equations applied to each candidate (square systems only;
+    /// a step is kept only if it lowers the backward error). Default `1`: from the candidates'
+    /// usual 1e-10..1e-7 relative error one step reaches rounding level. `0` returns the
+    /// eigenvectors' reading unchanged (a caller that refines in coordinates of its own).
+    pub newton_steps: usize,
+    /// Whether to compute [`TemplateRoot::residual`] for every candidate. Default `true`;
+    /// a caller that judges candidates by equations of its own can save the evaluations.
+    pub residuals: bool,
 }
 
 impl Default for TemplateOptions {
@@ -83,7 +113,32 @@ impl Default for TemplateOptions {
         TemplateOptions {
             residual_tol: 1e-9,
             max_elimination_error: 1e-3,
+            newton_steps: 1,
+            residuals: true,
         }
+    }
+}
+
+impl TemplateOptions {
+    /// Sets [`TemplateOptions::residual_tol`].
+    pub fn residual_tol(mut self, tol: f64) -> Self {
+        self.residual_tol = tol;
+        self
+    }
+    /// Sets [`TemplateOptions::max_elimination_error`].
+    pub fn max_elimination_error(mut self, limit: f64) -> Self {
+        self.max_elimination_error = limit;
+        self
+    }
+    /// Sets [`TemplateOptions::newton_steps`].
+    pub fn newton_steps(mut self, steps: usize) -> Self {
+        self.newton_steps = steps;
+        self
+    }
+    /// Sets [`TemplateOptions::residuals`].
+    pub fn residuals(mut self, on: bool) -> Self {
+        self.residuals = on;
+        self
     }
 }
 
@@ -115,22 +170,30 @@ pub struct EliminationTemplate {
 
 /// One eigenpair of the action matrix read as a point.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct TemplateRoot {
-    /// `x_j = v[x_j β] / v[β]`, j = 1..n, over the basis pair of largest `|v[β]|`.
+    /// `x_j = v[x_j β] / v[β]`, j = 1..n, over the basis pair of largest `|v[β]|`, then
+    /// polished by [`TemplateOptions::newton_steps`] Newton steps.
     pub point: Vec<Complex64>,
     /// The eigenvalue (the value of the action variable; equals `point[action]` at a root).
     pub eigenvalue: Complex64,
     /// Backward error of the eigenpair.
     pub eigen_residual: f64,
+    /// Backward error of the original equations at `point` (see the module documentation):
+    /// about `ε` at a root, of order one at a spurious candidate. `None` when
+    /// [`TemplateOptions::residuals`] is off.
+    pub residual: Option<f64>,
 }
 
 /// The eigenpairs of one solve, and how well conditioned its elimination was.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct TemplateSolve {
     /// One candidate per eigenpair; the roots of the system are among them.
     pub candidates: Vec<TemplateRoot>,
     /// Relative error `‖z − x‖ / ‖x‖` of the elimination on a probe: `z` solves
-    /// `[M_E | M_R] z = [M_E | M_R] x` for a fixed pseudo-random `x`. About `κ ε`, with `κ` the
+    /// `[M_E | M_R]ᵀ z = [M_E | M_R]ᵀ x` (or `[M_E | M_R] z = [M_E | M_R] x` for a template
+    /// with more rows than columns) for a fixed pseudo-random `x`. About `κ ε`, with `κ` the
     /// condition number of `[M_E | M_R]`: how many digits the candidates lost.
     pub elimination_error: f64,
     /// Whether faer's eigensolver failed its check and the QZ fall-back was used.
@@ -145,6 +208,168 @@ fn times_var(m: &[u32], k: usize) -> Vec<u32> {
     let mut e = m.to_vec();
     e[k] += 1;
     e
+}
+
+/// A template column, before the columns are numbered.
+#[derive(Clone, Copy)]
+enum Col {
+    Elim(usize),
+    Red(usize),
+    Basis(usize),
+}
+
+/// The basis and what the action does to it: the index of every basis monomial, where `1` and
+/// each variable are, the pairs `(β, x_j β)` inside the basis, and for each `β` where `x_k β`
+/// goes (a basis monomial, or a reducible monomial of `R = x_k B \ B`, numbered in the order
+/// of `B`).
+struct BasisMap {
+    index: HashMap<Vec<u32>, usize>,
+    one: usize,
+    coords: Vec<usize>,
+    shifts: Vec<Vec<(usize, usize)>>,
+    image: Vec<Result<usize, usize>>,
+    reducible: HashMap<Vec<u32>, usize>,
+}
+
+impl BasisMap {
+    fn new(nvars: usize, basis: &[Vec<u32>], action: usize) -> Result<Self, BezoutianError> {
+        let mut index = HashMap::new();
+        for (j, b) in basis.iter().enumerate() {
+            if index.insert(b.clone(), j).is_some() {
+                return Err(template_error(format!(
+                    "basis monomial {b:?} is listed twice"
+                )));
+            }
+        }
+        let zero = vec![0u32; nvars];
+        let one = *index
+            .get(&zero)
+            .ok_or_else(|| template_error("the basis lacks the monomial 1".into()))?;
+        let coords = (0..nvars)
+            .map(|j| {
+                index.get(&times_var(&zero, j)).copied().ok_or_else(|| {
+                    template_error(format!("the basis lacks the variable x{}", j + 1))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let shifts = (0..nvars)
+            .map(|j| {
+                basis
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(b, m)| index.get(&times_var(m, j)).map(|&c| (b, c)))
+                    .collect()
+            })
+            .collect();
+        let mut reducible: HashMap<Vec<u32>, usize> = HashMap::new();
+        let image = basis
+            .iter()
+            .map(|b| {
+                let xb = times_var(b, action);
+                match index.get(&xb) {
+                    Some(&j) => Ok(j),
+                    None => {
+                        let n = reducible.len();
+                        Err(*reducible.entry(xb).or_insert(n))
+                    }
+                }
+            })
+            .collect();
+        Ok(BasisMap {
+            index,
+            one,
+            coords,
+            shifts,
+            image,
+            reducible,
+        })
+    }
+}
+
+/// Refuses malformed shapes: an action variable out of range, an exponent vector of the wrong
+/// length, a row multiplying an equation that does not exist.
+fn check_shapes(
+    nvars: usize,
+    supports: &[Vec<Vec<u32>>],
+    rows: &[(usize, Vec<u32>)],
+    basis: &[Vec<u32>],
+    action: usize,
+) -> Result<(), BezoutianError> {
+    if action >= nvars {
+        return Err(BezoutianError::BadVariable {
+            index: action,
+            detail: "action variable out of range",
+        });
+    }
+    let bad_len = supports
+        .iter()
+        .flatten()
+        .chain(rows.iter().map(|(_, m)| m))
+        .chain(basis.iter())
+        .find(|m| m.len() != nvars);
+    if let Some(m) = bad_len {
+        return Err(BezoutianError::DimensionMismatch {
+            what: "template exponent vector",
+            expected: nvars,
+            found: m.len(),
+        });
+    }
+    if let Some((i, _)) = rows.iter().find(|(i, _)| *i >= supports.len()) {
+        return Err(template_error(format!(
+            "a row multiplies equation {i}, but there are {} equations",
+            supports.len()
+        )));
+    }
+    Ok(())
+}
+
+/// The columns of every row's terms: basis and reducible monomials by the [`BasisMap`], every
+/// other monomial an eliminated one, numbered in order of first appearance (returned by column).
+/// Refused when a reducible monomial occurs in no row (the template could not reduce it).
+fn number_columns(
+    supports: &[Vec<Vec<u32>>],
+    rows: &[(usize, Vec<u32>)],
+    map: &BasisMap,
+    action: usize,
+) -> Result<(Vec<(usize, Vec<Col>)>, Vec<Vec<u32>>), BezoutianError> {
+    let mut elim_index: HashMap<Vec<u32>, usize> = HashMap::new();
+    let mut seen_red = vec![false; map.reducible.len()];
+    let mut numbered = Vec::with_capacity(rows.len());
+    for (i, m) in rows {
+        let cols = supports[*i]
+            .iter()
+            .map(|e| {
+                let mono: Vec<u32> = e.iter().zip(m).map(|(a, b)| a + b).collect();
+                if let Some(&j) = map.index.get(&mono) {
+                    Col::Basis(j)
+                } else if let Some(&r) = map.reducible.get(&mono) {
+                    seen_red[r] = true;
+                    Col::Red(r)
+                } else {
+                    let n = elim_index.len();
+                    Col::Elim(*elim_index.entry(mono).or_insert(n))
+                }
+            })
+            .collect();
+        numbered.push((*i, cols));
+    }
+    if let Some(r) = seen_red.iter().position(|s| !s) {
+        let mono = map
+            .reducible
+            .iter()
+            .find(|(_, v)| **v == r)
+            .map(|(k, _)| k.clone())
+            .unwrap_or_default();
+        return Err(template_error(format!(
+            "monomial {mono:?} = x{}·(basis) occurs in no row: the template cannot reduce it",
+            action + 1
+        )));
+    }
+    let mut elim = vec![Vec::new(); elim_index.len()];
+    for (m, j) in elim_index {
+        elim[j] = m;
+    }
+    Ok((numbered, elim))
 }
 
 impl EliminationTemplate {
@@ -170,6 +395,8 @@ impl EliminationTemplate {
     /// x.sort_by(f64::total_cmp);
     /// approx::assert_abs_diff_eq!(x[0], 1.0, epsilon = 1e-12);
     /// approx::assert_abs_diff_eq!(x[1], 2.0, epsilon = 1e-12);
+    /// // both candidates are roots: backward error at rounding level
+    /// assert!(s.candidates.iter().all(|c| c.residual.unwrap() < 1e-15));
     /// # Ok::<(), bezoutian::BezoutianError>(())
     /// ```
     pub fn new(
@@ -179,111 +406,12 @@ impl EliminationTemplate {
         basis: Vec<Vec<u32>>,
         action: usize,
     ) -> Result<Self, BezoutianError> {
-        if action >= nvars {
-            return Err(BezoutianError::BadVariable {
-                index: action,
-                detail: "action variable out of range",
-            });
-        }
-        let bad_len = supports
-            .iter()
-            .flatten()
-            .chain(rows.iter().map(|(_, m)| m))
-            .chain(basis.iter())
-            .find(|m| m.len() != nvars);
-        if let Some(m) = bad_len {
-            return Err(BezoutianError::DimensionMismatch {
-                what: "template exponent vector",
-                expected: nvars,
-                found: m.len(),
-            });
-        }
-        if let Some((i, _)) = rows.iter().find(|(i, _)| *i >= supports.len()) {
-            return Err(template_error(format!(
-                "a row multiplies equation {i}, but there are {} equations",
-                supports.len()
-            )));
-        }
-        let mut basis_index = HashMap::new();
-        for (j, b) in basis.iter().enumerate() {
-            if basis_index.insert(b.clone(), j).is_some() {
-                return Err(template_error(format!(
-                    "basis monomial {b:?} is listed twice"
-                )));
-            }
-        }
-        let zero = vec![0u32; nvars];
-        let one = *basis_index
-            .get(&zero)
-            .ok_or_else(|| template_error("the basis lacks the monomial 1".into()))?;
-        let mut coords = Vec::with_capacity(nvars);
-        for j in 0..nvars {
-            let x = times_var(&zero, j);
-            coords.push(*basis_index.get(&x).ok_or_else(|| {
-                template_error(format!("the basis lacks the variable x{}", j + 1))
-            })?);
-        }
-        let shifts: Vec<Vec<(usize, usize)>> = (0..nvars)
-            .map(|j| {
-                basis
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(b, m)| basis_index.get(&times_var(m, j)).map(|&c| (b, c)))
-                    .collect()
-            })
-            .collect();
-        // R = x_k B \ B, in the order of B
-        let mut red_index: HashMap<Vec<u32>, usize> = HashMap::new();
-        let mut image = Vec::with_capacity(basis.len());
-        for b in &basis {
-            let xb = times_var(b, action);
-            match basis_index.get(&xb) {
-                Some(&j) => image.push(Ok(j)),
-                None => {
-                    let n = red_index.len();
-                    let r = *red_index.entry(xb).or_insert(n);
-                    image.push(Err(r));
-                }
-            }
-        }
-        // E: every other monomial of the rows, in order of first appearance
-        let mut elim_index: HashMap<Vec<u32>, usize> = HashMap::new();
-        let mut seen_red = vec![false; red_index.len()];
-        let mut raw_rows = Vec::with_capacity(rows.len());
-        for (i, m) in &rows {
-            let mut cols = Vec::with_capacity(supports[*i].len());
-            for e in &supports[*i] {
-                let mono: Vec<u32> = e.iter().zip(m).map(|(a, b)| a + b).collect();
-                let col = if let Some(&j) = basis_index.get(&mono) {
-                    Col::Basis(j)
-                } else if let Some(&r) = red_index.get(&mono) {
-                    seen_red[r] = true;
-                    Col::Red(r)
-                } else {
-                    let n = elim_index.len();
-                    Col::Elim(*elim_index.entry(mono).or_insert(n))
-                };
-                cols.push(col);
-            }
-            raw_rows.push((*i, cols));
-        }
-        if let Some(r) = seen_red.iter().position(|s| !s) {
-            let mono = red_index
-                .iter()
-                .find(|(_, v)| **v == r)
-                .map(|(k, _)| k.clone())
-                .unwrap_or_default();
-            return Err(template_error(format!(
-                "monomial {mono:?} = x{}·(basis) occurs in no row: the template cannot reduce it",
-                action + 1
-            )));
-        }
-        let (n_elim, n_red) = (elim_index.len(), red_index.len());
-        let mut elim = vec![Vec::new(); n_elim];
-        for (m, j) in elim_index {
-            elim[j] = m;
-        }
-        let rows = raw_rows
+        check_shapes(nvars, &supports, &rows, &basis, action)?;
+        let map = BasisMap::new(nvars, &basis, action)?;
+        let (numbered, elim) = number_columns(&supports, &rows, &map, action)?;
+        let (n_elim, n_red) = (elim.len(), map.reducible.len());
+        // columns: E, then R, then B
+        let rows = numbered
             .into_iter()
             .map(|(i, cols)| {
                 let cols = cols
@@ -296,7 +424,7 @@ impl EliminationTemplate {
                     .collect();
                 (i, cols)
             })
-            .collect::<Vec<_>>();
+            .collect();
         Ok(EliminationTemplate {
             nvars,
             action,
@@ -306,10 +434,10 @@ impl EliminationTemplate {
             n_red,
             elim,
             basis,
-            image,
-            one,
-            coords,
-            shifts,
+            image: map.image,
+            one: map.one,
+            coords: map.coords,
+            shifts: map.shifts,
             sparse: Default::default(),
         })
     }
@@ -391,10 +519,34 @@ impl EliminationTemplate {
         self.supports.get(i).map(Vec::len)
     }
 
+    /// Number of variables.
+    pub fn nvars(&self) -> usize {
+        self.nvars
+    }
+
+    /// Index of the action variable.
+    pub fn action(&self) -> usize {
+        self.action
+    }
+
     /// The action matrix `A` of one instance (`coeffs[i][t]`: coefficient of term `t` of the
     /// support of equation `i`), and the probe error of its elimination
     /// ([`TemplateSolve::elimination_error`]).
     pub fn action_matrix(&self, coeffs: &[&[f64]]) -> Result<(Mat<f64>, f64), BezoutianError> {
+        let scales = self.row_scales(coeffs)?;
+        let (m, _) = self.shape();
+        let left = self.n_elim + self.n_red;
+        let (t, error) = if m == left {
+            self.sparse()?.reduce(self, coeffs, &scales)?
+        } else {
+            self.reduce_dense(coeffs, &scales)
+        };
+        Ok((self.assemble(&t), error))
+    }
+
+    /// Checks the coefficients of one instance (counts, finite values, no zero equation) and
+    /// returns each equation's row scale `1 / ‖f_i‖₂`.
+    fn row_scales(&self, coeffs: &[&[f64]]) -> Result<Vec<f64>, BezoutianError> {
         if coeffs.len() != self.supports.len() {
             return Err(BezoutianError::DimensionMismatch {
                 what: "template equations",
@@ -425,175 +577,77 @@ impl EliminationTemplate {
                 what: "a template equation",
             });
         }
-        let (m, ncols) = self.shape();
-        let left = self.n_elim + self.n_red;
-        if m < left {
+        let (m, _) = self.shape();
+        if m < self.n_elim + self.n_red {
             return Err(template_error(format!(
                 "{m} rows cannot reduce {} eliminated and {} reducible monomials (drop the \
                  redundant eliminated columns with `with_redundant`)",
                 self.n_elim, self.n_red
             )));
         }
+        Ok(norms.iter().map(|n| 1.0 / n).collect())
+    }
+
+    /// `T` (the `R` rows of `[M_E | M_R]⁺ M_B`, `|R| × |B|`) and the probe error, for a
+    /// template with more rows than columns: dense Householder QR, least squares.
+    fn reduce_dense(&self, coeffs: &[&[f64]], scales: &[f64]) -> (Mat<f64>, f64) {
+        let (m, _) = self.shape();
+        let left = self.n_elim + self.n_red;
         let nb = self.basis.len();
+        let mut ml = Mat::<f64>::zeros(m, left);
         let mut mb = Mat::<f64>::zeros(m, nb);
-        let (y, error) = if m == left {
-            let sp = self.sparse()?;
-            let mut val = vec![0.0; sp.row_idx.len()];
-            for (row, (i, cols)) in self.rows.iter().enumerate() {
-                let scale = 1.0 / norms[*i];
-                for ((c, &col), &slot) in coeffs[*i].iter().zip(cols).zip(&sp.slots[row]) {
-                    if col == usize::MAX {
-                        continue;
-                    } else if col < left {
-                        val[slot] = c * scale;
-                    } else {
-                        mb[(row, col - left)] += c * scale;
-                    }
+        for (row, (i, cols)) in self.rows.iter().enumerate() {
+            for (c, &col) in coeffs[*i].iter().zip(cols) {
+                if col == usize::MAX {
+                    continue;
+                } else if col < left {
+                    ml[(row, col)] += c * scales[*i];
+                } else {
+                    mb[(row, col - left)] += c * scales[*i];
                 }
             }
-            let pattern =
-                SymbolicSparseColMatRef::new_checked(m, left, &sp.col_ptr, None, &sp.row_idx);
-            let mat = SparseColMatRef::new(pattern, &val);
-            let mut work = sp
-                .pool
-                .lock()
-                .ok()
-                .and_then(|mut p| p.pop())
-                .unwrap_or_else(|| Work {
-                    numeric: NumericLu::new(),
-                    mem: MemBuffer::new(sp.scratch),
-                });
-            let Work { numeric, mem } = &mut work;
-            let lu = sp
-                .symbolic
-                .factorize_numeric_lu(
-                    numeric,
-                    mat,
-                    Par::Seq,
-                    MemStack::new(mem),
-                    Default::default(),
-                )
-                .map_err(|e| {
-                    template_error(format!(
-                        "the elimination is singular ({e:?}): this instance is not generic for \
-                         the template"
-                    ))
-                })?;
-            // probe: z solves M z = M x
-            let x = probe(left);
-            let mut z = Mat::<f64>::zeros(left, 1);
-            for c in 0..left {
-                for k in sp.col_ptr[c]..sp.col_ptr[c + 1] {
-                    z[(sp.row_idx[k], 0)] += val[k] * x[c];
-                }
-            }
-            lu.solve_in_place_with_conj(Conj::No, z.as_mut(), Par::Seq, MemStack::new(mem));
-            let mut y = mb;
-            lu.solve_in_place_with_conj(Conj::No, y.as_mut(), Par::Seq, MemStack::new(mem));
-            if let Ok(mut p) = sp.pool.lock() {
-                p.push(work);
-            }
-            (y, probe_error(&x, &z))
-        } else {
-            let mut ml = Mat::<f64>::zeros(m, left);
-            for (row, (i, cols)) in self.rows.iter().enumerate() {
-                let scale = 1.0 / norms[*i];
-                for (c, &col) in coeffs[*i].iter().zip(cols) {
-                    if col == usize::MAX {
-                        continue;
-                    } else if col < left {
-                        ml[(row, col)] += c * scale;
-                    } else {
-                        mb[(row, col - left)] += c * scale;
-                    }
-                }
-            }
-            let x = probe(left);
-            let xm = Mat::<f64>::from_fn(left, 1, |i, _| x[i]);
-            let mut z = &ml * &xm;
-            let qr = ml.qr();
-            qr.solve_lstsq_in_place(z.as_mut());
-            let mut rhs = mb;
-            qr.solve_lstsq_in_place(rhs.as_mut());
-            (
-                rhs.subrows(0, left).to_owned(),
-                probe_error(&x, &z.subrows(0, left).to_owned()),
-            )
-        };
-        debug_assert_eq!(ncols, left + nb);
+        }
+        let x = probe(left);
+        let xm = Mat::<f64>::from_fn(left, 1, |i, _| x[i]);
+        let mut z = &ml * &xm;
+        let qr = ml.qr();
+        qr.solve_lstsq_in_place(z.as_mut());
+        qr.solve_lstsq_in_place(mb.as_mut());
+        let t = mb.subrows(self.n_elim, self.n_red).to_owned();
+        let error = probe_error(&x, (0..left).map(|i| z[(i, 0)]));
+        (t, error)
+    }
+
+    /// The action matrix from `T`: row `β` is the unit vector of `x_k β` when it is a basis
+    /// monomial, else row `x_k β` of `−T`.
+    fn assemble(&self, t: &Mat<f64>) -> Mat<f64> {
+        let nb = self.basis.len();
         let mut a = Mat::<f64>::zeros(nb, nb);
         for (beta, img) in self.image.iter().enumerate() {
             match *img {
                 Ok(j) => a[(beta, j)] = 1.0,
                 Err(r) => {
                     for j in 0..nb {
-                        a[(beta, j)] = -y[(self.n_elim + r, j)];
+                        a[(beta, j)] = -t[(r, j)];
                     }
                 }
             }
         }
-        Ok((a, error))
+        a
     }
 
     /// The sparse pattern of `[M_E | M_R]` and its symbolic LU (a fill-reducing column order),
     /// computed once.
     fn sparse(&self) -> Result<&SparseElim, BezoutianError> {
         self.sparse
-            .get_or_init(|| {
-                let left = self.n_elim + self.n_red;
-                let mut entries = Vec::new();
-                for (row, (_, cols)) in self.rows.iter().enumerate() {
-                    for (t, &col) in cols.iter().enumerate() {
-                        if col < left {
-                            entries.push((col, row, t));
-                        }
-                    }
-                }
-                entries.sort_unstable();
-                let mut col_ptr = vec![0usize; left + 1];
-                let mut row_idx = Vec::with_capacity(entries.len());
-                let mut slots: Vec<Vec<usize>> = self
-                    .rows
-                    .iter()
-                    .map(|(_, c)| vec![usize::MAX; c.len()])
-                    .collect();
-                for (k, &(col, row, t)) in entries.iter().enumerate() {
-                    col_ptr[col + 1] = k + 1;
-                    row_idx.push(row);
-                    slots[row][t] = k;
-                }
-                for c in 0..left {
-                    col_ptr[c + 1] = col_ptr[c + 1].max(col_ptr[c]);
-                }
-                let pattern = SymbolicSparseColMatRef::new_checked(
-                    self.rows.len(),
-                    left,
-                    &col_ptr,
-                    None,
-                    &row_idx,
-                );
-                let symbolic = factorize_symbolic_lu(pattern, Default::default())
-                    .map_err(|e| format!("{e:?}"))?;
-                let nb = self.basis.len();
-                let scratch = symbolic
-                    .factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default())
-                    .or(symbolic.solve_in_place_scratch::<f64>(nb.max(1), Par::Seq));
-                Ok(SparseElim {
-                    col_ptr,
-                    row_idx,
-                    slots,
-                    symbolic,
-                    scratch,
-                    pool: Mutex::new(Vec::new()),
-                })
-            })
+            .get_or_init(|| SparseElim::new(self))
             .as_ref()
             .map_err(|e| template_error(format!("symbolic LU of the template: {e}")))
     }
 
-    /// Every eigenpair of the action matrix of one instance, read as a point. The roots of
-    /// the system are among the candidates (see the module documentation); spurious ones are
-    /// for the caller to remove by substitution.
+    /// Every eigenpair of the action matrix of one instance, read as a point (and polished,
+    /// see the module documentation). The roots of the system are among the candidates;
+    /// [`TemplateRoot::residual`] tells the spurious ones.
     pub fn solve(
         &self,
         coeffs: &[&[f64]],
@@ -607,59 +661,28 @@ impl EliminationTemplate {
                 opts.max_elimination_error
             )));
         }
-        let nb = self.basis.len();
-        let norm_a = a.norm_l2();
-        if !norm_a.is_finite() {
-            return Err(template_error(
-                "the action matrix is not finite: this instance is not generic for the template"
-                    .into(),
-            ));
-        }
-        let mut used_qz = false;
-        // the eigenvectors of D⁻¹ A D, scaled back by D
-        let (ab, d) = balance(&a);
-        let pairs: Vec<(Complex64, Vec<Complex64>, f64)> = match ab.eigen() {
-            Ok(e) => {
-                let s = e.S();
-                let u = e.U();
-                let vecs: Vec<Vec<Complex64>> = (0..nb)
-                    .map(|j| (0..nb).map(|i| u[(i, j)] * d[i]).collect())
-                    .collect();
-                let res = action_residuals(&a, s, &vecs, norm_a);
-                vecs.into_iter()
-                    .zip(res)
-                    .enumerate()
-                    .map(|(j, (v, r))| (s[j], v, r))
-                    .collect()
-            }
-            Err(_) => Vec::new(),
-        };
-        let pairs = if pairs.len() == nb && pairs.iter().all(|p| p.2 <= opts.residual_tol) {
-            pairs
-        } else {
-            used_qz = true;
-            let id = Mat::<f64>::identity(nb, nb);
-            let popts = PencilOptions {
-                residual_tol: opts.residual_tol,
-                ..PencilOptions::default()
-            };
-            let e = generalized_eigen_checked(a.as_ref(), id.as_ref(), &popts)?;
-            e.pairs
-                .into_iter()
-                .filter_map(|p| {
-                    let lam = p.value()?;
-                    Some((lam, p.vector, p.residual))
-                })
-                .collect()
-        };
-        // faer's kernels can leave the vector unit slowing later scalar code
-        crate::pencil::settle_vector_unit();
+        let (pairs, used_qz) = eigenpairs(&a, opts.residual_tol)?;
+        let system = (opts.residuals || opts.newton_steps > 0)
+            .then(|| self.system(coeffs))
+            .transpose()?;
+        let square = self.supports.len() == self.nvars;
         let candidates = pairs
             .into_iter()
-            .map(|(lam, v, res)| TemplateRoot {
-                point: self.read_point(&v),
-                eigenvalue: lam,
-                eigen_residual: res,
+            .map(|(lam, v, res)| {
+                let mut point = self.read_point(&v);
+                let residual = system.as_ref().map(|s| {
+                    if square && opts.newton_steps > 0 {
+                        s.newton(&mut point, opts.newton_steps)
+                    } else {
+                        s.residual(&point)
+                    }
+                });
+                TemplateRoot {
+                    point,
+                    eigenvalue: lam,
+                    eigen_residual: res,
+                    residual: residual.filter(|_| opts.residuals),
+                }
             })
             .collect();
         Ok(TemplateSolve {
@@ -667,6 +690,22 @@ impl EliminationTemplate {
             elimination_error,
             used_qz,
         })
+    }
+
+    /// The instance's equations as a flat system for residuals and Newton.
+    fn system(&self, coeffs: &[&[f64]]) -> Result<System, BezoutianError> {
+        let polys = self
+            .supports
+            .iter()
+            .zip(coeffs)
+            .map(|(s, c)| {
+                MultiPoly::from_terms(
+                    self.nvars,
+                    s.iter().cloned().zip(c.iter().copied()).collect(),
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(System::new(&polys))
     }
 
     /// The coordinates of an eigenvector `v`: `x_j = v[x_j β] / v[β]` with the basis pair
@@ -685,35 +724,74 @@ impl EliminationTemplate {
             })
             .collect()
     }
-
-    /// Number of variables.
-    pub fn nvars(&self) -> usize {
-        self.nvars
-    }
-
-    /// Index of the action variable.
-    pub fn action(&self) -> usize {
-        self.action
-    }
 }
 
-#[derive(Clone, Copy)]
-enum Col {
-    Elim(usize),
-    Red(usize),
-    Basis(usize),
+/// Eigenpairs `(λ, v, backward error)` of the action matrix: the eigenvectors of the balanced
+/// `D⁻¹ A D` (faer), scaled back by `D`; when one misses `residual_tol` (or faer fails), the
+/// checked QZ of `(A, I)` instead (the flag says so).
+fn eigenpairs(
+    a: &Mat<f64>,
+    residual_tol: f64,
+) -> Result<(Vec<(Complex64, Vec<Complex64>, f64)>, bool), BezoutianError> {
+    let nb = a.nrows();
+    let norm_a = a.norm_l2();
+    if !norm_a.is_finite() {
+        return Err(template_error(
+            "the action matrix is not finite: this instance is not generic for the template".into(),
+        ));
+    }
+    let (ab, d) = balance(a);
+    let pairs: Vec<(Complex64, Vec<Complex64>, f64)> = match ab.eigen() {
+        Ok(e) => {
+            let s = e.S();
+            let u = e.U();
+            let vecs: Vec<Vec<Complex64>> = (0..nb)
+                .map(|j| (0..nb).map(|i| u[(i, j)] * d[i]).collect())
+                .collect();
+            let res = action_residuals(a, s, &vecs, norm_a);
+            vecs.into_iter()
+                .zip(res)
+                .enumerate()
+                .map(|(j, (v, r))| (s[j], v, r))
+                .collect()
+        }
+        Err(_) => Vec::new(),
+    };
+    let result = if pairs.len() == nb && pairs.iter().all(|p| p.2 <= residual_tol) {
+        (pairs, false)
+    } else {
+        let id = Mat::<f64>::identity(nb, nb);
+        let popts = PencilOptions {
+            residual_tol,
+            ..PencilOptions::default()
+        };
+        let e = generalized_eigen_checked(a.as_ref(), id.as_ref(), &popts)?;
+        let pairs = e
+            .pairs
+            .into_iter()
+            .filter_map(|p| {
+                let lam = p.value()?;
+                Some((lam, p.vector, p.residual))
+            })
+            .collect();
+        (pairs, true)
+    };
+    // faer's kernels can leave the vector unit slowing later scalar code
+    crate::pencil::settle_vector_unit();
+    Ok(result)
 }
 
 /// The sparse elimination's fixed data: CSC pattern of `[M_E | M_R]`, where each row's terms
-/// go (`slots[row][term]`, `usize::MAX` for basis columns), the symbolic LU (fill-reducing
-/// column order, supernodes), and a pool of numeric workspaces reused across solves (their
-/// allocation was an eighth of a solve).
+/// go (`slots[row][term]`, `usize::MAX` for basis columns), the basis entries of each row
+/// (`(term, basis column)`), the symbolic LU (fill-reducing column order, supernodes), and a
+/// pool of numeric workspaces reused across solves (their allocation was an eighth of a solve).
 struct SparseElim {
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     slots: Vec<Vec<usize>>,
+    basis_terms: Vec<Vec<(usize, usize)>>,
     symbolic: SymbolicLu<usize>,
-    scratch: faer::dyn_stack::StackReq,
+    scratch: StackReq,
     pool: Mutex<Vec<Work>>,
 }
 
@@ -726,10 +804,154 @@ impl std::fmt::Debug for SparseElim {
     }
 }
 
-/// One numeric LU's storage.
+/// One solve's storage: the numeric LU, its workspace, the values of `[M_E | M_R]` and the
+/// right-hand sides of the transposed solve.
 struct Work {
     numeric: NumericLu<usize, f64>,
     mem: MemBuffer,
+    values: Vec<f64>,
+    rhs: Mat<f64>,
+}
+
+impl SparseElim {
+    fn new(t: &EliminationTemplate) -> Result<SparseElim, String> {
+        let left = t.n_elim + t.n_red;
+        let mut entries = Vec::new();
+        let mut basis_terms: Vec<Vec<(usize, usize)>> = vec![Vec::new(); t.rows.len()];
+        for (row, (_, cols)) in t.rows.iter().enumerate() {
+            for (term, &col) in cols.iter().enumerate() {
+                if col < left {
+                    entries.push((col, row, term));
+                } else if col != usize::MAX {
+                    basis_terms[row].push((term, col - left));
+                }
+            }
+        }
+        entries.sort_unstable();
+        let mut col_ptr = vec![0usize; left + 1];
+        let mut row_idx = Vec::with_capacity(entries.len());
+        let mut slots: Vec<Vec<usize>> = t
+            .rows
+            .iter()
+            .map(|(_, c)| vec![usize::MAX; c.len()])
+            .collect();
+        for (k, &(col, row, term)) in entries.iter().enumerate() {
+            col_ptr[col + 1] = k + 1;
+            row_idx.push(row);
+            slots[row][term] = k;
+        }
+        for c in 0..left {
+            col_ptr[c + 1] = col_ptr[c + 1].max(col_ptr[c]);
+        }
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(t.rows.len(), left, &col_ptr, None, &row_idx);
+        let symbolic =
+            factorize_symbolic_lu(pattern, Default::default()).map_err(|e| format!("{e:?}"))?;
+        let scratch = StackReq::any_of(&[
+            symbolic.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_transpose_in_place_scratch::<f64>(t.n_red + 1, Par::Seq),
+        ]);
+        Ok(SparseElim {
+            col_ptr,
+            row_idx,
+            slots,
+            basis_terms,
+            symbolic,
+            scratch,
+            pool: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// `T` and the probe error for a square template: the numeric LU of `[M_E | M_R]`, then
+    /// one transposed solve with the `R` unit vectors and the probe as right-hand sides (see the
+    /// module documentation), then `T = Zᵀ M_B`.
+    fn reduce(
+        &self,
+        t: &EliminationTemplate,
+        coeffs: &[&[f64]],
+        scales: &[f64],
+    ) -> Result<(Mat<f64>, f64), BezoutianError> {
+        let left = t.n_elim + t.n_red;
+        let mut work = self.take_work(left, t.n_red + 1);
+        let Work {
+            numeric,
+            mem,
+            values,
+            rhs,
+        } = &mut work;
+        for (row, (i, _)) in t.rows.iter().enumerate() {
+            for (c, &slot) in coeffs[*i].iter().zip(&self.slots[row]) {
+                if slot != usize::MAX {
+                    values[slot] = c * scales[*i];
+                }
+            }
+        }
+        let pattern = SymbolicSparseColMatRef::new_checked(
+            t.rows.len(),
+            left,
+            &self.col_ptr,
+            None,
+            &self.row_idx,
+        );
+        let mat = SparseColMatRef::new(pattern, values);
+        let lu = self
+            .symbolic
+            .factorize_numeric_lu(
+                numeric,
+                mat,
+                Par::Seq,
+                MemStack::new(mem),
+                Default::default(),
+            )
+            .map_err(|e| {
+                template_error(format!(
+                    "the elimination is singular ({e:?}): this instance is not generic for the \
+                     template"
+                ))
+            })?;
+        // right-hand sides: the unit vectors of the R columns, then Mᵀ x for the probe
+        let x = probe(left);
+        rhs.fill(0.0);
+        for r in 0..t.n_red {
+            rhs[(t.n_elim + r, r)] = 1.0;
+        }
+        for c in 0..left {
+            let dot: f64 = (self.col_ptr[c]..self.col_ptr[c + 1])
+                .map(|k| values[k] * x[self.row_idx[k]])
+                .sum();
+            rhs[(c, t.n_red)] = dot;
+        }
+        lu.solve_transpose_in_place_with_conj(Conj::No, rhs.as_mut(), Par::Seq, MemStack::new(mem));
+        let error = probe_error(&x, (0..left).map(|i| rhs[(i, t.n_red)]));
+        // T = Zᵀ M_B, over the basis entries of each row
+        let mut tm = Mat::<f64>::zeros(t.n_red, t.basis.len());
+        for (row, (i, _)) in t.rows.iter().enumerate() {
+            for &(term, j) in &self.basis_terms[row] {
+                let v = coeffs[*i][term] * scales[*i];
+                for r in 0..t.n_red {
+                    tm[(r, j)] += rhs[(row, r)] * v;
+                }
+            }
+        }
+        if let Ok(mut p) = self.pool.lock() {
+            p.push(work);
+        }
+        Ok((tm, error))
+    }
+
+    /// A workspace from the pool, or a new one.
+    fn take_work(&self, left: usize, nrhs: usize) -> Work {
+        self.pool
+            .lock()
+            .ok()
+            .and_then(|mut p| p.pop())
+            .unwrap_or_else(|| Work {
+                numeric: NumericLu::new(),
+                mem: MemBuffer::new(self.scratch),
+                values: vec![0.0; self.row_idx.len()],
+                rhs: Mat::zeros(left, nrhs),
+            })
+    }
 }
 
 /// Balancing (Parlett & Reinsch 1969, as LAPACK's `dgebal` without permutations): a diagonal
@@ -790,18 +1012,19 @@ fn probe(n: usize) -> Vec<f64> {
         .collect()
 }
 
-fn probe_error(x: &[f64], z: &Mat<f64>) -> f64 {
+/// `max |zᵢ − xᵢ| / max |xᵢ|`, infinite when an entry is not finite.
+fn probe_error(x: &[f64], z: impl Iterator<Item = f64>) -> f64 {
     let mut d = 0.0f64;
     let mut nx = 0.0f64;
-    for (i, xi) in x.iter().enumerate() {
-        let e = (z[(i, 0)] - xi).abs();
+    for (xi, zi) in x.iter().zip(z) {
+        let e = (zi - xi).abs();
         if !e.is_finite() {
             return f64::INFINITY;
         }
         d = d.max(e);
         nx = nx.max(xi.abs());
     }
-    if d.is_finite() { d / nx } else { f64::INFINITY }
+    d / nx
 }
 
 /// Backward errors `‖A v − λ v‖ / (‖A‖_F ‖v‖)` of every pair at once: `A (Re V)` and `A (Im V)`

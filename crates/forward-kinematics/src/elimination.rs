@@ -60,7 +60,7 @@ use crate::error::{Attempt, AttemptOutcome, EliminationFailure};
 use crate::homotopy::{ASSEMBLY_MODES, END_TOLERANCE, RESIDUAL_FLOOR, SINGULAR_PIVOT};
 use crate::quat::{self, Quat};
 use crate::solve::Route;
-use crate::study::{self, N, Params, is_finite_pose, root_distance};
+use crate::study::{self, Eval, N, Params, is_finite_pose, root_distance};
 use crate::templates::Template;
 
 /// The template of `kind`, built once from its data.
@@ -311,7 +311,9 @@ fn candidates(
     let l2: [f64; 6] = std::array::from_fn(|i| target.l2[i].re);
     let coeffs = coefficients(kind, &a, &b, &l2);
     let refs: Vec<&[f64]> = coeffs.iter().map(Vec::as_slice).collect();
-    let solve = t.solve(&refs, &TemplateOptions::default())?;
+    // the candidates are refined on the Study system by the caller: no polishing here
+    let opts = TemplateOptions::default().newton_steps(0).residuals(false);
+    let solve = t.solve(&refs, &opts)?;
     // R' = P R Qᵀ in the pre-rotated frames: R = Pᵀ R' Q, position Pᵀ t'
     let cq = |u: &UnitQuaternion<f64>| -> Quat { [u.w, u.i, u.j, u.k].map(|x| C::new(x, 0.0)) };
     let (pq, qq) = (cq(&p), cq(&q));
@@ -350,22 +352,26 @@ fn on_patch(w: &[C; N], patch: &[C; N]) -> Option<[C; N]> {
 /// early (a singular Jacobian) or end unconverged and are dropped.
 const ELIMINATION_NEWTON: usize = 30;
 
-/// Plain Newton on the Study system from a template candidate (no contraction test: a
-/// candidate that converges to a root found already is a duplicate, removed by the caller, and
-/// the count then falls short of 40 — never a false certificate). Accepted when the end point is
-/// finite, nonsingular and at the equations' rounding floor.
-fn refine(target: &Params, patch: &[C; N], mut w: [C; N]) -> Option<[C; N]> {
-    // the iterate with the smallest residual: at the rounding floor Newton's last steps jitter
-    let mut best: Option<(f64, [C; N])> = None;
+/// Plain Newton on the Study system from a template candidate `w`, whose evaluation `e` the
+/// caller has (no contraction test: a candidate that converges to a root found already is a
+/// duplicate, removed by the caller, and the count then falls short of 40 — never a false
+/// certificate). Accepted when the end point is finite, nonsingular and at the equations'
+/// rounding floor.
+fn refine(target: &Params, patch: &[C; N], mut w: [C; N], mut e: Eval) -> Option<[C; N]> {
+    // the iterate with the smallest residual (and its Jacobian, for the singularity test): at
+    // the rounding floor Newton's last steps jitter
+    let mut best: Option<(f64, [C; N], [[C; N]; N])> = None;
     let mut converged = false;
-    for _ in 0..=ELIMINATION_NEWTON {
-        let e = study::eval(target, patch, &w, None);
+    for step in 0..=ELIMINATION_NEWTON {
+        if step > 0 {
+            e = study::eval(target, patch, &w, None);
+        }
         let r = study::norm_inf(&e.f);
         if !r.is_finite() {
             break;
         }
-        if best.is_none_or(|(b, _)| r < b) {
-            best = Some((r, w));
+        if best.as_ref().is_none_or(|(b, _, _)| r < *b) {
+            best = Some((r, w, e.jac));
         }
         if converged {
             break;
@@ -377,17 +383,54 @@ fn refine(target: &Params, patch: &[C; N], mut w: [C; N]) -> Option<[C; N]> {
         let size = study::norm_inf(&dx) / (1.0 + study::norm_inf(&w));
         converged = size <= END_TOLERANCE;
     }
-    let (r, w) = best?;
+    let (r, w, jac) = best?;
     let floor = RESIDUAL_FLOOR * study::norm_inf(&w).powi(2).max(1.0);
-    (is_finite_pose(&w)
-        && r <= floor
-        && study::pivot_ratio(study::eval(target, patch, &w, None).jac) >= SINGULAR_PIVOT)
-        .then_some(w)
+    (is_finite_pose(&w) && r <= floor && study::pivot_ratio(jac) >= SINGULAR_PIVOT).then_some(w)
 }
+
+/// The candidates of one attempt on the patch, each with its Study system evaluated there,
+/// most promising first: by residual relative to the rounding level `max(1, |w|²)`. Roots read
+/// from the eigenvectors are within ~1e-8 of the equations; spurious eigenpairs are far off
+/// (order one), so they come last and are usually never refined (see [`solve`]).
+fn ranked(target: &Params, patch: &[C; N], candidates: &[[C; N]]) -> Vec<(f64, [C; N], Eval)> {
+    let mut v: Vec<(f64, [C; N], Eval)> = candidates
+        .iter()
+        .filter_map(|w| on_patch(w, patch))
+        .map(|w| {
+            let e = study::eval(target, patch, &w, None);
+            let r = study::norm_inf(&e.f) / study::norm_inf(&w).powi(2).max(1.0);
+            (if r.is_nan() { f64::INFINITY } else { r }, w, e)
+        })
+        .collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    v
+}
+
+/// Relative residual ([`ranked`]) above which a candidate is taken for a spurious eigenpair
+/// once 40 roots are certified, and not refined.
+const SPURIOUS: f64 = 1e-4;
+
+/// Two accepted roots closer than this ([`root_distance`]) are taken for the spread of a
+/// multiple root, not for two simple ones: Newton ends within about `floor^(1/m)` of a root of
+/// multiplicity `m` (the residual floor 1e-13: 3e-7 for a double root, 5e-5 for a triple one),
+/// where the Jacobian's pivots are still above [`SINGULAR_PIVOT`]. Measured on the planar platform
+/// lowered into its base plane (a root of multiplicity 8, three double directions): eight
+/// "simple" roots within 1e-7..5e-7 of each other, pivot ratios 4e-9..9e-9, completing a false
+/// count of 40. Distinct simple roots this close are left to the homotopy, which sees the
+/// multiplicity.
+const CLUSTER: f64 = 1e-4;
 
 /// The 40 roots by the elimination template, as certified simple endpoints, or why not (then
 /// the homotopy runs). Tries the [`attempts`] in turn; every root kept is a certified simple root
 /// of the exact equations, whichever attempt found it, so the attempts pool their roots.
+///
+/// Candidates are refined in the order of [`ranked`]; once 40 distinct simple roots are
+/// certified, the candidates whose relative residual is above [`SPURIOUS`] (the spurious
+/// eigenpairs, of order one) are not refined, while those below it still are, so that a 41st
+/// root-like candidate is caught ([`EliminationFailure::TooMany`]). Measured on Dietmaier's
+/// platform: 329 Newton steps per solve for all 50 candidates, of which the 10 spurious ones
+/// took half (9–26 steps each, most ending at a root found already). Roots closer than
+/// [`CLUSTER`] refuse the certificate ([`EliminationFailure::Clustered`]).
 pub(crate) fn solve(target: &Params, patch: &[C; N]) -> Result<Found, EliminationFailure> {
     let mut roots: Vec<[C; N]> = Vec::with_capacity(ASSEMBLY_MODES);
     let mut tried = Vec::new();
@@ -403,37 +446,49 @@ pub(crate) fn solve(target: &Params, patch: &[C; N]) -> Result<Found, Eliminatio
             }
         };
         let before = roots.len();
-        let refined = candidates
-            .iter()
-            .filter_map(|w| on_patch(w, patch).and_then(|w| refine(target, patch, w)));
-        for w in refined {
-            if roots.iter().all(|r| root_distance(r, &w) >= SIMPLE_GROUP) {
-                roots.push(w);
+        for (r, w, e) in ranked(target, patch, &candidates) {
+            if roots.len() >= ASSEMBLY_MODES && r > SPURIOUS {
+                break;
             }
-        }
-        match roots.len() {
-            ASSEMBLY_MODES => {
-                return Ok(Found {
-                    ends: roots.into_iter().map(End::Simple).collect(),
-                    route: Route::Elimination,
-                    paths: 0,
-                    rounds: 0,
-                });
+            let Some(w) = refine(target, patch, w, e) else {
+                continue;
+            };
+            let nearest = roots
+                .iter()
+                .map(|r| root_distance(r, &w))
+                .fold(f64::INFINITY, f64::min);
+            if nearest < SIMPLE_GROUP {
+                continue;
             }
-            n if n > ASSEMBLY_MODES => {
-                return Err(EliminationFailure::TooMany {
-                    found: n,
+            if nearest < CLUSTER {
+                return Err(EliminationFailure::Clustered {
+                    distance: nearest,
                     template: kind,
                 });
             }
-            n => tried.push(Attempt {
-                template: kind,
-                outcome: AttemptOutcome::Roots {
-                    new: n - before,
-                    total: n,
-                },
-            }),
+            roots.push(w);
         }
+        if roots.len() > ASSEMBLY_MODES {
+            return Err(EliminationFailure::TooMany {
+                found: roots.len(),
+                template: kind,
+            });
+        }
+        if roots.len() == ASSEMBLY_MODES {
+            return Ok(Found {
+                ends: roots.into_iter().map(End::Simple).collect(),
+                route: Route::Elimination,
+                paths: 0,
+                rounds: 0,
+            });
+        }
+        tried.push(Attempt {
+            template: kind,
+            outcome: AttemptOutcome::Roots {
+                new: roots.len() - before,
+                total: roots.len(),
+            },
+        });
     }
     Err(EliminationFailure::TooFew {
         certified: roots.len(),

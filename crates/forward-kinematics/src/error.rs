@@ -109,6 +109,17 @@ pub enum EliminationFailure {
         /// The attempt that went above 40.
         template: Template,
     },
+    /// Two certified roots are so close that they may be the spread of one multiple root
+    /// (lengths at or near a singularity): the count cannot be certified by the elimination.
+    #[error(
+        "two roots of the {template} only {distance:.1e} apart: a multiple root (lengths at a singularity?) is left to the homotopy"
+    )]
+    Clustered {
+        /// Their distance (relative, as points of ℙ⁷ on the patch).
+        distance: f64,
+        /// The attempt that found them.
+        template: Template,
+    },
 }
 
 /// One attempt of the elimination: a template with its pre-rotations.

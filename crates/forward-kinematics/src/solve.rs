@@ -220,7 +220,7 @@ pub fn solve_all(
     check_lengths(lengths)?;
     check_platform(geometry)?;
     let (norm, target) = Normalisation::of(geometry, lengths);
-    let start = StartSystem::stored();
+    let start = StartSystem::shared();
     if start.roots.len() != ASSEMBLY_MODES {
         return Err(FkError::StartSystem {
             stored: start.roots.len(),
@@ -245,7 +245,7 @@ pub fn solve_all(
             Err(failure) => elimination_note = Some(failure),
         }
     }
-    let found = homotopy::track_all(&start, &target, opts.attempts, opts.seed);
+    let found = homotopy::track_all(start, &target, opts.attempts, opts.seed);
     let assembly = certification.certify(found);
     // an isolated root of multiplicity m is the endpoint of exactly m paths: a singular endpoint
     // that no other path reaches lies on a curve or surface of solutions

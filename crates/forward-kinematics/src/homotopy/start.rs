@@ -193,6 +193,13 @@ impl StartSystem {
         }
     }
 
+    /// The stored start system, parsed once per process (every solve uses it: its patch, and
+    /// its roots for the homotopy).
+    pub(crate) fn shared() -> &'static StartSystem {
+        static STORED: std::sync::OnceLock<StartSystem> = std::sync::OnceLock::new();
+        STORED.get_or_init(StartSystem::stored)
+    }
+
     /// Number of roots.
     pub fn len(&self) -> usize {
         self.roots.len()
