@@ -323,6 +323,9 @@ fn check_shapes(
     Ok(())
 }
 
+/// A template row before the columns are numbered: the equation and where each term goes.
+type NumberedRow = (usize, Vec<Col>);
+
 /// The columns of every row's terms: basis and reducible monomials by the [`BasisMap`], every
 /// other monomial an eliminated one, numbered in order of first appearance (returned by column).
 /// Refused when a reducible monomial occurs in no row (the template could not reduce it).
@@ -331,7 +334,7 @@ fn number_columns(
     rows: &[(usize, Vec<u32>)],
     map: &BasisMap,
     action: usize,
-) -> Result<(Vec<(usize, Vec<Col>)>, Vec<Vec<u32>>), BezoutianError> {
+) -> Result<(Vec<NumberedRow>, Vec<Vec<u32>>), BezoutianError> {
     let mut elim_index: HashMap<Vec<u32>, usize> = HashMap::new();
     let mut seen_red = vec![false; map.reducible.len()];
     let mut numbered = Vec::with_capacity(rows.len());
@@ -726,13 +729,13 @@ impl EliminationTemplate {
     }
 }
 
+/// An eigenpair `(λ, v, backward error)`.
+type Eigenpair = (Complex64, Vec<Complex64>, f64);
+
 /// Eigenpairs `(λ, v, backward error)` of the action matrix: the eigenvectors of the balanced
 /// `D⁻¹ A D` (faer), scaled back by `D`; when one misses `residual_tol` (or faer fails), the
 /// checked QZ of `(A, I)` instead (the flag says so).
-fn eigenpairs(
-    a: &Mat<f64>,
-    residual_tol: f64,
-) -> Result<(Vec<(Complex64, Vec<Complex64>, f64)>, bool), BezoutianError> {
+fn eigenpairs(a: &Mat<f64>, residual_tol: f64) -> Result<(Vec<Eigenpair>, bool), BezoutianError> {
     let nb = a.nrows();
     let norm_a = a.norm_l2();
     if !norm_a.is_finite() {
@@ -741,7 +744,7 @@ fn eigenpairs(
         ));
     }
     let (ab, d) = balance(a);
-    let pairs: Vec<(Complex64, Vec<Complex64>, f64)> = match ab.eigen() {
+    let pairs: Vec<Eigenpair> = match ab.eigen() {
         Ok(e) => {
             let s = e.S();
             let u = e.U();

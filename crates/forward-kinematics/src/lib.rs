@@ -63,7 +63,8 @@
 //!
 //! **Tracking FK** ([`track`]): Newton on the pose from a nearby one (a controller's previous
 //! pose), with a report (iterations, residual, conditioning) and typed errors when it does not
-//! converge or the pose is near a singularity.
+//! converge or the pose is near a singularity. [`pose_condition`]: how far a 1 µm error on one
+//! leg moves the platform there (first order, `J⁻¹`), and whether that is near a singularity.
 //!
 //! ## Example
 //!
@@ -118,6 +119,7 @@
 #![deny(missing_docs)]
 
 mod certify;
+mod condition;
 mod elimination;
 mod error;
 mod homotopy;
@@ -128,6 +130,7 @@ mod study;
 mod templates;
 mod tracking;
 
+pub use condition::{NEAR_SINGULAR_MM_PER_UM, PoseCondition, pose_condition};
 pub use error::{Attempt, AttemptOutcome, EliminationFailure, FkError};
 pub use homotopy::{ASSEMBLY_MODES, MonodromyReport, StartSystem, generate_start_system};
 pub use reference::dietmaier_1998;

@@ -60,7 +60,11 @@ pub struct Tracked {
 
 /// Leg lengths and the leg Jacobian (rotation columns scaled by `scale`, so both halves are
 /// unit-free and the condition number means something).
-fn lengths_and_jacobian(g: &Geometry, pose: &Pose, scale: f64) -> ([f64; 6], Matrix6<f64>) {
+pub(crate) fn lengths_and_jacobian(
+    g: &Geometry,
+    pose: &Pose,
+    scale: f64,
+) -> ([f64; 6], Matrix6<f64>) {
     let mut l = [0.0; 6];
     let mut j = Matrix6::zeros();
     for i in 0..6 {
@@ -93,7 +97,8 @@ pub fn platform_radius(g: &Geometry) -> f64 {
         .max(f64::MIN_POSITIVE)
 }
 
-fn condition(j: &Matrix6<f64>) -> f64 {
+/// 1-norm condition number of `j` (infinite when singular).
+pub(crate) fn condition(j: &Matrix6<f64>) -> f64 {
     let norm1 = |m: &Matrix6<f64>| {
         (0..6)
             .map(|c| m.column(c).iter().map(|x| x.abs()).sum::<f64>())
