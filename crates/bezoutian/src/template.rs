@@ -1115,6 +1115,62 @@ mod tests {
         }
     }
 
+    /// Planted roots: each conic a pair of lines, `f = L₁ L₂`, `g = L₃ L₄`, the roots the four
+    /// crossings `Lᵢ ∩ Lⱼ` (distinct `x`, so the action on `x` has simple eigenvalues), the two
+    /// mixed so that no coefficient vanishes by design. The polished points are the roots to
+    /// rounding and no worse than the unpolished ones; with the residuals off there are none.
+    #[test]
+    fn polishing_never_worsens_and_residuals_can_be_off() {
+        type Line = (f64, f64, f64);
+        let product = |(a, b, c): Line, (d, e, g): Line| {
+            [
+                a * d,
+                a * e + d * b,
+                b * e,
+                a * g + d * c,
+                b * g + e * c,
+                c * g,
+            ]
+        };
+        let cross = |(a, b, c): Line, (d, e, g): Line| {
+            let det = a * e - d * b;
+            ((b * g - e * c) / det, (c * d - g * a) / det)
+        };
+        let lines: [Line; 4] = [
+            (-1.0, 1.0, -1.0),
+            (2.0, 1.0, -3.0),
+            (-3.0, 1.0, 1.0),
+            (0.4, 1.0, -2.2),
+        ];
+        let (f0, g0) = (product(lines[0], lines[1]), product(lines[2], lines[3]));
+        let f: Vec<f64> = (0..6).map(|t| f0[t] + 0.3 * g0[t]).collect();
+        let g: Vec<f64> = (0..6).map(|t| g0[t] - 0.7 * f0[t]).collect();
+        let t = conics();
+        let raw = TemplateOptions::default().newton_steps(0);
+        let unpolished = t.solve(&[&f, &g], &raw).unwrap();
+        let polished = t.solve(&[&f, &g], &TemplateOptions::default()).unwrap();
+        for (i, j) in [(0, 2), (0, 3), (1, 2), (1, 3)] {
+            let (x, y) = cross(lines[i], lines[j]);
+            let found = |s: &TemplateSolve| {
+                s.candidates
+                    .iter()
+                    .find(|c| (c.point[0] - x).norm() + (c.point[1] - y).norm() < 1e-8)
+                    .and_then(|c| c.residual)
+            };
+            let before = found(&unpolished).expect("planted root, unpolished");
+            let after = found(&polished).expect("planted root, polished");
+            assert!(
+                after <= before && after < 1e-14,
+                "({x}, {y}): {before} -> {after}"
+            );
+        }
+        let off = t
+            .solve(&[&f, &g], &TemplateOptions::default().residuals(false))
+            .unwrap();
+        assert!(off.candidates.iter().all(|c| c.residual.is_none()));
+        assert_eq!(off.candidates.len(), 4);
+    }
+
     #[test]
     fn shape_of_the_conic_template() {
         let t = conics();
