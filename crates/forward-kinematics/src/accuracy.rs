@@ -38,8 +38,8 @@ use platform_model::{Geometry, ModelError, Pose, rodrigues};
 use serde::Serialize;
 
 use crate::error::FkError;
-use crate::newton::{TrackOptions, platform_radius, track};
 use crate::solve::{SolveOptions, solve_all};
+use crate::tracking::{TrackOptions, platform_radius, track};
 
 /// The grid of commanded poses around the truth's home pose: positions on a `side × side` square
 /// of half-width `half_width` × the platform radius, at three heights (home and ± `height` × the
