@@ -27,11 +27,8 @@ fn bench_univariate(c: &mut Criterion) {
     for (a, b) in [(0.3, 1.1), (-1.2, 0.5)] {
         p = &p * &UniPoly::new(vec![a * a + b * b, -2.0 * a, 1.0]);
     }
-    let aberth = RootOptions::default();
-    let companion = RootOptions {
-        method: RootMethod::Companion,
-        ..Default::default()
-    };
+    let aberth = RootOptions::default().with_method(RootMethod::Aberth);
+    let companion = RootOptions::default();
     c.bench_function("univariate_roots_deg8_aberth", |b| {
         b.iter(|| univariate_roots(black_box(&p), &aberth).unwrap())
     });
@@ -100,8 +97,7 @@ fn bench_systems(c: &mut Criterion) {
     let opts = SolveOptions::default();
     for n in [3usize, 4] {
         let sys: Vec<MultiPoly<f64>> = (0..n).map(|k| quadric(n, 17 + k as u64)).collect();
-        let roots = solve_system(&sys, &opts).unwrap();
-        let total: usize = roots.iter().map(|r| r.multiplicity).sum();
+        let total = solve_system(&sys, &opts).unwrap().count();
         assert_eq!(total, 1 << n, "Bezout bound for {n} quadrics");
         c.bench_function(&format!("solve_{n}_quadrics_{n}_vars"), |b| {
             b.iter(|| solve_system(black_box(&sys), &opts).unwrap())
@@ -138,12 +134,7 @@ fn bench_peer_systems(c: &mut Criterion) {
     ] {
         let (_, polys) = parse_system(text).unwrap();
         let sys: Vec<MultiPoly<f64>> = polys.iter().map(|p| p.map(f64::from_rational)).collect();
-        let roots = solve_system(&sys, &opts).unwrap();
-        assert_eq!(
-            roots.iter().map(|r| r.multiplicity).sum::<usize>(),
-            want,
-            "{name}"
-        );
+        assert_eq!(solve_system(&sys, &opts).unwrap().count(), want, "{name}");
         c.bench_function(&format!("solve_peer_{name}"), |b| {
             b.iter(|| solve_system(black_box(&sys), &opts).unwrap())
         });

@@ -228,7 +228,7 @@ fn main() {
             r.dixon_size.0,
             r.dixon_size.1,
             r.rank,
-            r.roots.iter().map(|x| x.multiplicity).sum::<usize>(),
+            r.solutions.count(),
             r.worst_pencil_residual,
             r.qz_route,
             el

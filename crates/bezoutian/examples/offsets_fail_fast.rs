@@ -18,7 +18,7 @@ fn main() {
     let r = solve_system(&p, &SolveOptions::default());
     let el = t.elapsed();
     match r {
-        Ok(roots) => println!("unexpected: {} roots in {el:?}", roots.len()),
+        Ok(s) => println!("unexpected: {} roots in {el:?}", s.count()),
         Err(e) => println!("error after {el:?}: {e}"),
     }
 }

@@ -1,26 +1,33 @@
 //! `cargo run --release -p bezoutian --example solve -- FILE [--exact] [--repeat N]`
 //!
+//! `--report` adds the figures of the run (`solve_system_report`: Dixon size, rank, finite
+//! eigenvalues, sub-solves, blocks, unknowns found from linear equations, termination).
 //! `--repeat N` solves `N` times in the process (warm) and adds the median wall time of
 //! one solve, `"seconds"`, to the output (used by the peer comparison, `peers/peers.py`).
-//! Reads one polynomial per line and prints every isolated root as JSON:
-//! `{"variables": [..], "roots": [{"coords": [{"re": .., "im": ..}, ..], "residual": ..,
-//! "multiplicity": .., "real": true}]}`. With `--exact` prints the exact Dixon resultant:
+//! Reads one polynomial per line and prints the outcome as JSON:
+//! `{"variables": [..], "status": "isolated" | "none" | "positive_dimensional",
+//! "reason": .. (for "none"), "roots": [{"coords": [{"re": .., "im": ..}, ..], "residual": ..,
+//! "multiplicity": .., "real": true, "error_bound": ..}]}`. With `--exact` prints the exact Dixon resultant:
 //! for `n + 1` polynomials in `n` variables all variables are eliminated (a number, zero
 //! iff — under the KSY condition — they have a common root); for `n` polynomials in `n`
 //! variables the last variable is kept as the hidden one.
-use bezoutian::{Coeff, SolveOptions, dixon_resultant_exact, parse_system, solve_system};
+use bezoutian::{
+    Coeff, SolveOptions, Solutions, dixon_resultant_exact, parse_system, solve_system,
+    solve_system_report,
+};
 use serde_json::{Value, json};
 use std::process::ExitCode;
 
 fn run() -> Result<Value, String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let exact = args.iter().any(|a| a == "--exact");
+    let want_report = args.iter().any(|a| a == "--report");
     let mut repeat = None;
     let mut files: Vec<&String> = Vec::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--exact" => {}
+            "--exact" | "--report" => {}
             "--repeat" => {
                 let n: usize = it
                     .next()
@@ -63,7 +70,9 @@ fn run() -> Result<Value, String> {
         }));
     }
     let fpolys: Vec<_> = polys.iter().map(|p| p.map(f64::from_rational)).collect();
-    let roots = solve_system(&fpolys, &SolveOptions::default()).map_err(|e| e.to_string())?;
+    let report =
+        solve_system_report(&fpolys, &SolveOptions::default()).map_err(|e| e.to_string())?;
+    let solutions = report.solutions.clone();
     let seconds = repeat.map(|n| {
         let mut t: Vec<f64> = (0..n)
             .map(|_| {
@@ -76,7 +85,8 @@ fn run() -> Result<Value, String> {
         t.sort_by(f64::total_cmp);
         t[n / 2]
     });
-    let roots: Vec<Value> = roots
+    let roots: Vec<Value> = solutions
+        .roots()
         .iter()
         .map(|r| {
             json!({
@@ -84,10 +94,35 @@ fn run() -> Result<Value, String> {
                 "residual": r.residual,
                 "multiplicity": r.multiplicity,
                 "real": r.is_real,
+                "error_bound": r.error_bound,
             })
         })
         .collect();
-    let mut out = json!({"variables": vars, "roots": roots});
+    let status = match &solutions {
+        Solutions::None(_) => "none",
+        Solutions::PositiveDimensional { .. } => "positive_dimensional",
+        _ => "isolated",
+    };
+    let mut out = json!({"variables": vars, "status": status, "roots": roots});
+    if let Solutions::None(reason) = &solutions {
+        out["reason"] = json!(reason.to_string());
+    }
+    if want_report {
+        out["report"] = json!({
+            "dixon_size": [report.dixon_size.0, report.dixon_size.1],
+            "rank": report.rank,
+            "finite_eigenvalues": report.finite_eigenvalues,
+            "from_eigenvectors": report.from_eigenvectors,
+            "sub_solves": report.sub_solves,
+            "spurious": report.spurious,
+            "worst_pencil_residual": report.worst_pencil_residual,
+            "attempt": report.attempt,
+            "linear_eliminated": report.linear_eliminated,
+            "blocks": report.blocks,
+            "variable_scales": report.variable_scales,
+            "termination": format!("{:?}", report.termination),
+        });
+    }
     if let Some(s) = seconds {
         out["seconds"] = json!(s);
     }

@@ -39,6 +39,10 @@ pub trait Coeff:
     fn from_rational(r: &BigRational) -> Self;
     /// The value of a small integer.
     fn from_i64(v: i64) -> Self;
+    /// The nearest value to a finite `f64` (exact for rationals; zero for NaN or infinities).
+    fn from_f64(v: f64) -> Self {
+        Self::from_rational(&BigRational::from_float(v).unwrap_or_else(BigRational::zero))
+    }
 }
 
 impl Coeff for f64 {
@@ -55,6 +59,9 @@ impl Coeff for f64 {
     fn from_i64(v: i64) -> Self {
         v as f64
     }
+    fn from_f64(v: f64) -> Self {
+        v
+    }
 }
 
 impl Coeff for Complex64 {
@@ -67,6 +74,9 @@ impl Coeff for Complex64 {
     }
     fn from_i64(v: i64) -> Self {
         Complex64::new(v as f64, 0.0)
+    }
+    fn from_f64(v: f64) -> Self {
+        Complex64::new(v, 0.0)
     }
 }
 

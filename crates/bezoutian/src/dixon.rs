@@ -2,7 +2,7 @@
 //! and the resultant as a maximal minor (Kapur–Saxena–Yang).
 
 use crate::coeff::Coeff;
-use crate::error::BezoutianError;
+use crate::error::{BezoutianError, BudgetStage, VanishingCause};
 use crate::matrix::PolyMatrix;
 use crate::multi::MultiPoly;
 use crate::packed::{KeyMap, Layout, Terms, det};
@@ -60,16 +60,18 @@ fn rename<T: Coeff>(p: &MultiPoly<T>, x: usize, a: usize) -> MultiPoly<T> {
 ///
 /// ```
 /// use bezoutian::WorkBudget;
-/// let b = WorkBudget { max_dixon_side: 50, ..Default::default() };
+/// let b = WorkBudget::default().with_max_dixon_side(50);
+/// assert_eq!(b.max_dixon_side, 50);
 /// assert_eq!(b.max_pencil_size, WorkBudget::default().max_pencil_size);
 /// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct WorkBudget {
     /// Largest Dixon matrix side (rows or columns). Checked first on an upper bound
-    /// computed from degrees alone (before anything is built: microseconds), then on the
-    /// actual size. Default 700: a 700-row pencil costs about half a second of QZ on this
-    /// project's 2-core machine (docs/bezoutian.md), the dense systems of the peer table
-    /// stay below 60.
+    /// computed before anything is built (the Minkowski sum of the supports of the
+    /// cancellation rows, within the degree bounds: milliseconds), then on the actual size.
+    /// Default 700: a 700-row pencil costs about half a second of QZ on this project's
+    /// 2-core machine (docs/bezoutian.md), the dense systems of the peer table stay below 60.
     pub max_dixon_side: usize,
     /// Largest number of coefficient products in the expansion of the Dixon cancellation
     /// determinant. Default 30 000 000 (about 0.3 s).
@@ -89,6 +91,33 @@ impl Default for WorkBudget {
             max_pencil_size: 700,
             max_sub_solves: 200,
         }
+    }
+}
+
+impl WorkBudget {
+    /// Sets [`WorkBudget::max_dixon_side`].
+    #[must_use]
+    pub fn with_max_dixon_side(mut self, n: usize) -> Self {
+        self.max_dixon_side = n;
+        self
+    }
+    /// Sets [`WorkBudget::max_products`].
+    #[must_use]
+    pub fn with_max_products(mut self, n: usize) -> Self {
+        self.max_products = n;
+        self
+    }
+    /// Sets [`WorkBudget::max_pencil_size`].
+    #[must_use]
+    pub fn with_max_pencil_size(mut self, n: usize) -> Self {
+        self.max_pencil_size = n;
+        self
+    }
+    /// Sets [`WorkBudget::max_sub_solves`].
+    #[must_use]
+    pub fn with_max_sub_solves(mut self, n: usize) -> Self {
+        self.max_sub_solves = n;
+        self
     }
 }
 
@@ -155,13 +184,6 @@ fn count_monomials(bounds: &[u32], total: u32) -> usize {
     ways.iter().fold(0usize, |a, &w| a.saturating_add(w))
 }
 
-/// Upper bounds on the Dixon matrix size, from degrees only: `(rows, columns)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct SizeBound {
-    pub rows: usize,
-    pub cols: usize,
-}
-
 fn check_dixon_input<T: Coeff>(
     polys: &[MultiPoly<T>],
     eliminate: &[usize],
@@ -197,100 +219,158 @@ fn check_dixon_input<T: Coeff>(
 /// column sets).
 const MAX_ELIMINATED: usize = 15;
 
+/// The cancellation matrix of `polys` for the eliminated variables, as rows of polynomials
+/// in the original variables and the copies `α_k` (variables `nvars..nvars + n`).
+struct Cancellation<T> {
+    nvars: usize,
+    eliminated: Vec<usize>,
+    /// The divided-difference rows, whose determinant is `δ`.
+    rows: Vec<Vec<MultiPoly<T>>>,
+    /// The rows of `C` itself (`det C = δ prod (x_k - α_k)`), whose degrees give the sharp
+    /// bounds of `δ` (a product of divided rows can exceed them before cancelling).
+    crows: Vec<Vec<MultiPoly<T>>>,
+}
+
+impl<T: Coeff> Cancellation<T> {
+    fn new(polys: &[MultiPoly<T>], eliminate: &[usize], nvars: usize) -> Result<Self, BezoutianError> {
+        let n = eliminate.len();
+        let big = nvars + n;
+        let map: Vec<usize> = (0..nvars).collect();
+        let mut cur: Vec<MultiPoly<T>> = polys
+            .iter()
+            .map(|p| p.embed(big, &map))
+            .collect::<Result<_, _>>()?;
+        let mut rows = vec![cur.clone()];
+        let mut crows = vec![cur.clone()];
+        for (k, &x) in eliminate.iter().enumerate() {
+            let a = nvars + k;
+            rows.push(cur.iter().map(|p| divided_difference(p, x, a)).collect());
+            cur = cur.iter().map(|p| rename(p, x, a)).collect();
+            crows.push(cur.clone());
+        }
+        Ok(Cancellation {
+            nvars,
+            eliminated: eliminate.to_vec(),
+            rows,
+            crows,
+        })
+    }
+
+    fn alpha(&self) -> Vec<usize> {
+        (self.nvars..self.nvars + self.eliminated.len()).collect()
+    }
+
+    /// Maximum-weight assignment of the entries' degrees under `f` (the degree bound of a
+    /// determinant).
+    fn degree_bound(m: &[Vec<MultiPoly<T>>], f: &dyn Fn(&[u32]) -> u32) -> u32 {
+        let w: Vec<Vec<Option<u32>>> = m
+            .iter()
+            .map(|r| r.iter().map(|p| p.terms().map(|(e, _)| f(e)).max()).collect())
+            .collect();
+        assignment_max(&w).unwrap_or(0)
+    }
+
+    /// Packing bounds: every partial product of the divided rows fits.
+    fn packing_bounds(&self) -> Vec<u32> {
+        (0..self.nvars + self.eliminated.len())
+            .map(|v| Self::degree_bound(&self.rows, &|e: &[u32]| e[v]))
+            .collect()
+    }
+
+    /// Upper bounds of the number of rows and columns of the Dixon matrix, before anything is
+    /// built: the monomials of `δ` in the `x` (in the `α`) lie in the Minkowski sum of the
+    /// supports of the rows' entries (`δ` is a sum of products of one entry per row), within
+    /// the sharp degree bounds (`deg_{x_k} δ = deg_{x_k} det C - 1`, the same for `α_k`, and
+    /// the total degree in the `x` (the `α`) that of `det C` less `n`). Counting stops past
+    /// `cap`.
+    fn size_bound(&self, cap: usize) -> (usize, usize) {
+        let n = self.eliminated.len() as u32;
+        let sharp = |v: usize| Self::degree_bound(&self.crows, &|e: &[u32]| e[v]).saturating_sub(1);
+        let group = |vars: &[usize]| {
+            Self::degree_bound(&self.crows, &|e: &[u32]| vars.iter().map(|&v| e[v]).sum())
+                .saturating_sub(n)
+        };
+        let side = |vars: &[usize]| -> usize {
+            let bounds: Vec<u32> = vars.iter().map(|&v| sharp(v)).collect();
+            let total = group(vars);
+            let by_degree = count_monomials(&bounds, total);
+            let by_support = minkowski_count(&self.rows, vars, &bounds, total, cap.min(by_degree));
+            by_degree.min(by_support)
+        };
+        (side(&self.eliminated), side(&self.alpha()))
+    }
+}
+
+/// The size of the Minkowski sum over the rows of `m` of the union of the supports of the
+/// row's entries, restricted to the exponents of `vars`, keeping only partial sums within
+/// `bounds` and `total` (exponents only grow along the sum). Stops at `cap + 1`.
+fn minkowski_count<T: Coeff>(
+    m: &[Vec<MultiPoly<T>>],
+    vars: &[usize],
+    bounds: &[u32],
+    total: u32,
+    cap: usize,
+) -> usize {
+    use std::collections::HashSet;
+    let mut acc: HashSet<Vec<u32>> = HashSet::from([vec![0; vars.len()]]);
+    for row in m {
+        let union: HashSet<Vec<u32>> = row
+            .iter()
+            .flat_map(|p| p.terms().map(|(e, _)| vars.iter().map(|&v| e[v]).collect::<Vec<u32>>()))
+            .collect();
+        let mut next: HashSet<Vec<u32>> = HashSet::new();
+        for a in &acc {
+            for u in &union {
+                let s: Vec<u32> = a.iter().zip(u).map(|(x, y)| x + y).collect();
+                if s.iter().zip(bounds).all(|(x, b)| x <= b) && s.iter().sum::<u32>() <= total {
+                    next.insert(s);
+                }
+            }
+            if next.len() > cap {
+                return cap + 1;
+            }
+        }
+        acc = next;
+    }
+    acc.len()
+}
+
 /// Builds the Dixon polynomial of `polys` eliminating `eliminate` and splits it into
-/// matrix form.
-///
-/// Rows of the cancellation matrix are the divided differences (as in [`dixon_matrix`]);
-/// degree bounds of every variable in the determinant are the maximum-weight assignments
-/// of the entries' degrees, which size both the early [`WorkBudget`] checks and the packed
-/// exponent layout. The determinant is expanded on packed sparse polynomials
-/// ([`crate::packed`]); in floating point, terms below `1e-12` of the largest coefficient
-/// are cancellation debris (terms that cancel exactly in exact arithmetic, rounded at
-/// ~1e-16 relative to the largest products; the margin covers their number) and dropped.
+/// matrix form: the cancellation rows (divided differences, as in [`dixon_matrix`]); the
+/// [`WorkBudget`] size check on the bound of [`Cancellation::size_bound`]; the determinant
+/// expanded on packed sparse polynomials ([`crate::packed`]), whose layout comes from the
+/// degree bounds of every variable (maximum-weight assignments of the entries' degrees); in
+/// floating point, terms below `1e-12` of the largest coefficient are cancellation debris
+/// (terms that cancel exactly in exact arithmetic, rounded at ~1e-16 relative to the largest
+/// products; the margin covers their number) and dropped; then the terms sorted into rows
+/// (monomials in the `x`) and columns (monomials in the `α`).
 pub(crate) fn dixon_core<T: Coeff>(
     polys: &[MultiPoly<T>],
     eliminate: &[usize],
     budget: &WorkBudget,
 ) -> Result<DixonCore<T>, BezoutianError> {
     let nvars = check_dixon_input(polys, eliminate)?;
-    let n = eliminate.len();
-    let big = nvars + n;
-    let map: Vec<usize> = (0..nvars).collect();
-    let mut cur: Vec<MultiPoly<T>> = polys
-        .iter()
-        .map(|p| p.embed(big, &map))
-        .collect::<Result<_, _>>()?;
-    // `rows`: the divided-difference rows whose determinant is δ; `crows`: the rows of the
-    // cancellation matrix C itself (det C = δ prod (x_k - α_k)), whose degrees give the
-    // sharp bounds of δ (a product of divided rows can exceed them before cancelling).
-    let mut rows = vec![cur.clone()];
-    let mut crows = vec![cur.clone()];
-    for (k, &x) in eliminate.iter().enumerate() {
-        let a = nvars + k;
-        rows.push(cur.iter().map(|p| divided_difference(p, x, a)).collect());
-        cur = cur.iter().map(|p| rename(p, x, a)).collect();
-        crows.push(cur.clone());
-    }
-    let weights = |m: &[Vec<MultiPoly<T>>], f: &dyn Fn(&[u32]) -> u32| -> Vec<Vec<Option<u32>>> {
-        m.iter()
-            .map(|r| {
-                r.iter()
-                    .map(|p| p.terms().map(|(e, _)| f(e)).max())
-                    .collect()
-            })
-            .collect()
-    };
-    let alpha: Vec<usize> = (nvars..big).collect();
-    // packing bounds: every partial product of the divided rows fits
-    let mut bounds = vec![0u32; big];
-    for (v, b) in bounds.iter_mut().enumerate() {
-        *b = assignment_max(&weights(&rows, &|e: &[u32]| e[v])).unwrap_or(0);
-    }
-    // size bounds of δ: deg_{x_k} δ = deg_{x_k} det C - 1 (same for α_k), and the total
-    // degree in the x (α) is that of det C less n
-    let sharp = |v: usize| -> u32 {
-        assignment_max(&weights(&crows, &|e: &[u32]| e[v]))
-            .unwrap_or(0)
-            .saturating_sub(1)
-    };
-    let group = |vars: &[usize]| -> u32 {
-        assignment_max(&weights(&crows, &|e: &[u32]| {
-            vars.iter().map(|&v| e[v]).sum()
-        }))
-        .unwrap_or(0)
-        .saturating_sub(n as u32)
-    };
-    let bound = SizeBound {
-        rows: count_monomials(
-            &eliminate.iter().map(|&v| sharp(v)).collect::<Vec<_>>(),
-            group(eliminate),
-        ),
-        cols: count_monomials(
-            &alpha.iter().map(|&v| sharp(v)).collect::<Vec<_>>(),
-            group(&alpha),
-        ),
-    };
-    if bound.rows.max(bound.cols) > budget.max_dixon_side {
+    let c = Cancellation::new(polys, eliminate, nvars)?;
+    let (rows, cols) = c.size_bound(budget.max_dixon_side);
+    if rows.max(cols) > budget.max_dixon_side {
         return Err(BezoutianError::WorkBudgetExceeded {
-            stage: "Dixon matrix size (upper bound from degrees, before construction)",
-            needed: bound.rows.max(bound.cols),
+            stage: BudgetStage::DixonSizeBound {
+                variables: eliminate.len(),
+                rows,
+                cols,
+            },
+            needed: rows.max(cols),
             budget: budget.max_dixon_side,
-            detail: format!(
-                "the degrees of this {}-variable system bound its Dixon matrix by {}x{}; raise WorkBudget::max_dixon_side to try anyway",
-                n, bound.rows, bound.cols
-            ),
         });
     }
+    let bounds = c.packing_bounds();
     let layout = Layout::new(&bounds)?;
-    let packed: Vec<Vec<Terms<T>>> = rows
+    let packed: Vec<Vec<Terms<T>>> = c
+        .rows
         .iter()
         .map(|r| {
             r.iter()
-                .map(|p| {
-                    p.terms()
-                        .map(|(e, c)| (layout.pack(e), c.clone()))
-                        .collect()
-                })
+                .map(|p| p.terms().map(|(e, c)| (layout.pack(e), c.clone())).collect())
                 .collect()
         })
         .collect();
@@ -299,14 +379,27 @@ pub(crate) fn dixon_core<T: Coeff>(
         let max = delta.iter().map(|(_, c)| c.magnitude()).fold(0.0, f64::max);
         delta.retain(|(_, c)| c.magnitude() > 1e-12 * max);
     }
-    let params: Vec<usize> = (0..nvars)
+    Ok(split_dixon_polynomial(delta, &layout, &c, &bounds))
+}
+
+/// The packed Dixon polynomial `δ` as `(row, column, parameter exponents, coefficient)`
+/// terms: rows indexed by its monomials in the `x`, columns by those in the `α`, both
+/// sorted, the constant monomial always present (the KSY test needs it).
+fn split_dixon_polynomial<T: Coeff>(
+    delta: Terms<T>,
+    layout: &Layout,
+    c: &Cancellation<T>,
+    bounds: &[u32],
+) -> DixonCore<T> {
+    let eliminate = &c.eliminated;
+    let alpha = c.alpha();
+    let params: Vec<usize> = (0..c.nvars)
         .filter(|v| !eliminate.contains(v) && bounds[*v] > 0)
         .collect();
     let xmask = layout.mask(eliminate.iter().copied());
     let amask = layout.mask(alpha.iter().copied());
     let mut row_keys: Vec<u64> = delta.iter().map(|(k, _)| k & xmask).collect();
     let mut col_keys: Vec<u64> = delta.iter().map(|(k, _)| k & amask).collect();
-    // the constant monomial row/column are always listed (needed by the KSY test)
     row_keys.push(0);
     col_keys.push(0);
     let monos = |keys: &mut Vec<u64>, vars: &[usize]| -> (Vec<Vec<u32>>, KeyMap<usize>) {
@@ -333,13 +426,13 @@ pub(crate) fn dixon_core<T: Coeff>(
             )
         })
         .collect();
-    Ok(DixonCore {
-        eliminated: eliminate.to_vec(),
+    DixonCore {
+        eliminated: eliminate.clone(),
         params,
         row_monomials,
         col_monomials,
         terms,
-    })
+    }
 }
 
 /// Builds the Dixon matrix of `polys` (`eliminate.len() + 1` polynomials, all in the same
@@ -375,7 +468,7 @@ pub fn dixon_matrix<T: Coeff>(
 /// use bezoutian::{dixon_matrix_with_budget, BezoutianError, MultiPoly, WorkBudget};
 /// let f = MultiPoly::from_terms(2, vec![(vec![3, 0], 1.0), (vec![0, 1], -1.0)]).unwrap();
 /// let g = MultiPoly::from_terms(2, vec![(vec![3, 0], 1.0), (vec![0, 0], -1.0)]).unwrap();
-/// let tiny = WorkBudget { max_dixon_side: 2, ..Default::default() };
+/// let tiny = WorkBudget::default().with_max_dixon_side(2);
 /// let e = dixon_matrix_with_budget(&[f, g], &[0], &tiny).unwrap_err();
 /// assert!(matches!(e, BezoutianError::WorkBudgetExceeded { needed: 3, budget: 2, .. }));
 /// ```
@@ -501,47 +594,6 @@ pub(crate) fn numeric_max_minor(
     (rank, rows, cols)
 }
 
-fn exact_max_minor(a: &[Vec<BigRational>]) -> (usize, Vec<usize>, Vec<usize>) {
-    use num_traits::Zero;
-    let m = a.len();
-    let n = a.first().map_or(0, |r| r.len());
-    let mut w: Vec<Vec<BigRational>> = a.to_vec();
-    let mut rows: Vec<usize> = (0..m).collect();
-    let mut cols: Vec<usize> = (0..n).collect();
-    let mut r = 0;
-    while r < m.min(n) {
-        let Some((pi, pj)) = (r..m)
-            .flat_map(|i| (r..n).map(move |j| (i, j)))
-            .find(|&(i, j)| !w[i][j].is_zero())
-        else {
-            break;
-        };
-        w.swap(r, pi);
-        rows.swap(r, pi);
-        for row in w.iter_mut() {
-            row.swap(r, pj);
-        }
-        cols.swap(r, pj);
-        let piv = w[r][r].clone();
-        for i in r + 1..m {
-            if w[i][r].is_zero() {
-                continue;
-            }
-            let f = w[i][r].clone() / piv.clone();
-            for j in r..n {
-                let t = w[r][j].clone() * f.clone();
-                w[i][j] = w[i][j].clone() - t;
-            }
-        }
-        r += 1;
-    }
-    let mut rs = rows[..r].to_vec();
-    let mut cs = cols[..r].to_vec();
-    rs.sort_unstable();
-    cs.sort_unstable();
-    (r, rs, cs)
-}
-
 /// Sample values of the hidden variable used to find the generic rank (deterministic,
 /// "random-looking" numbers; the rank at a generic value is the maximum over samples).
 const SAMPLES: [(i64, i64); 3] = [(7919, 3371), (-5227, 1999), (3581, 7411)];
@@ -592,28 +644,29 @@ fn select_minor<T, V: Clone>(
 /// The resultant of the Dixon matrix `d` (entries `m` in the hidden variable) from the maximal
 /// minor `selection`: refused when the matrix is zero, when a Bézout matrix (one eliminated
 /// variable) is rank deficient, or when the KSY condition fails; otherwise `det` of the minor,
-/// refused as `zero_detail` when that vanishes.
+/// refused when that vanishes.
 fn resultant_of_minor<T: Coeff>(
     d: &DixonMatrix<T>,
     m: Vec<Vec<UniPoly<T>>>,
     hidden: Option<usize>,
     selection: Selection,
     det: impl Fn(&PolyMatrix<T>) -> UniPoly<T>,
-    zero_detail: &str,
 ) -> Result<DixonResultant<T>, BezoutianError> {
     let (rank, rows, cols, ksy) = selection;
     let nr = m.len();
     let nc = m.first().map_or(0, |r| r.len());
     if rank == 0 {
         return Err(BezoutianError::IdenticallyVanishingResultant {
-            detail: format!("the {nr}x{nc} Dixon matrix is zero"),
+            cause: VanishingCause::ZeroMatrix { rows: nr, cols: nc },
         });
     }
     if d.eliminated.len() == 1 && rank < nr.max(nc) {
         return Err(BezoutianError::IdenticallyVanishingResultant {
-            detail: format!(
-                "the {nr}x{nc} Bézout matrix has rank {rank}: the polynomials have a common factor in the eliminated variable for every value of the hidden one"
-            ),
+            cause: VanishingCause::RankDeficientBezout {
+                rows: nr,
+                cols: nc,
+                rank,
+            },
         });
     }
     if !ksy {
@@ -631,7 +684,7 @@ fn resultant_of_minor<T: Coeff>(
     let resultant = det(&sub);
     if resultant.is_zero() {
         return Err(BezoutianError::IdenticallyVanishingResultant {
-            detail: zero_detail.into(),
+            cause: VanishingCause::ZeroMinor,
         });
     }
     Ok(DixonResultant {
@@ -644,9 +697,9 @@ fn resultant_of_minor<T: Coeff>(
     })
 }
 
-/// Exact Dixon resultant over the rationals: the determinant (fraction-free Bareiss) of a
-/// maximal-rank submatrix of the Dixon matrix (rank found by exact elimination at sample
-/// values of the hidden variable).
+/// Exact Dixon resultant over the rationals: the determinant (multi-modular, see
+/// [`PolyMatrix::<BigRational>::det`]) of a maximal-rank submatrix of the Dixon matrix (rank
+/// and minor found modulo two 62-bit primes at sample values of the hidden variable).
 ///
 /// ```
 /// use bezoutian::{dixon_resultant_exact, MultiPoly};
@@ -681,7 +734,7 @@ pub fn dixon_resultant_exact(
                 .map(|r| r.iter().map(|p| p.eval(&c)).collect())
                 .collect()
         },
-        exact_max_minor,
+        crate::modp::rational_max_minor,
     );
     resultant_of_minor(
         &d,
@@ -689,7 +742,6 @@ pub fn dixon_resultant_exact(
         hidden,
         selection,
         PolyMatrix::<BigRational>::det,
-        "the maximal minor is identically zero",
     )
 }
 
@@ -725,7 +777,6 @@ pub fn dixon_resultant_numeric(
         hidden,
         selection,
         PolyMatrix::<f64>::det,
-        "the maximal minor is numerically zero",
     )
 }
 

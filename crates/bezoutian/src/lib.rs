@@ -89,7 +89,9 @@ mod coeff;
 mod dixon;
 mod error;
 mod eval;
+mod lu;
 mod matrix;
+mod modp;
 mod multi;
 mod packed;
 mod parse;
@@ -97,28 +99,38 @@ mod pencil;
 mod resultant;
 mod roots;
 mod solve;
+mod real_roots;
 mod template;
 mod uni;
+
+/// The `faer` this crate is built with (its matrices are the input of
+/// [`generalized_eigen_checked`] and [`polynomial_eigen_checked`]).
+pub use faer;
+/// The complex numbers of roots and coordinates.
+pub use num_complex::{self, Complex64};
+/// Exact rational coefficients.
+pub use num_rational::{self, BigRational};
 
 pub use coeff::{Coeff, rational_from_f64};
 pub use dixon::{
     DixonMatrix, DixonResultant, WorkBudget, dixon_matrix, dixon_matrix_with_budget,
     dixon_resultant_exact, dixon_resultant_numeric,
 };
-pub use error::BezoutianError;
-pub use matrix::PolyMatrix;
-pub use multi::MultiPoly;
-pub use parse::parse_system;
+pub use error::{BezoutianError, BudgetStage, ParseErrorKind, ResidualCheck, VanishingCause};
+pub use matrix::{PolyDet, PolyMatrix};
+pub use multi::{DisplayWith, MultiPoly};
+pub use parse::{parse_system, parse_system_with};
 pub use pencil::{
     Eigenpair, PencilEigen, PencilOptions, PencilScalar, PolyEigen, PolyEigenpair, QzRoute,
     generalized_eigen_checked, polynomial_eigen_checked,
 };
-pub use resultant::{cayley_bezout_matrix, sylvester_matrix};
+pub use resultant::{cayley_bezout_matrix, resultant, sylvester_matrix};
 pub use roots::{
     Root, RootMethod, RootOptions, companion_eigenvalues, complex_roots, univariate_roots,
 };
 pub use solve::{
-    SolveOptions, SolveReport, SystemRoot, Termination, solve_system, solve_system_report,
+    NoSolution, SolveOptions, SolveReport, Solutions, SystemRoot, Termination, solve_system,
+    solve_system_report,
 };
 pub use template::{EliminationTemplate, TemplateOptions, TemplateRoot, TemplateSolve};
 pub use uni::UniPoly;

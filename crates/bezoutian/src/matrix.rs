@@ -2,6 +2,7 @@
 
 use crate::coeff::Coeff;
 use crate::error::BezoutianError;
+use crate::lu::Lu;
 use crate::uni::UniPoly;
 use num_complex::Complex64;
 use num_rational::BigRational;
@@ -194,7 +195,13 @@ impl<T: Coeff> PolyMatrix<T> {
 }
 
 impl PolyMatrix<BigRational> {
-    /// Exact determinant (fraction-free Bareiss).
+    /// Exact determinant, multi-modular: the rows made integral, `det` modulo 62-bit primes
+    /// by evaluation at `D + 1` points (`D` the degree bound from the row and column degrees),
+    /// Gaussian elimination and interpolation in each prime field, then the Chinese remainder
+    /// theorem with as many primes as Hadamard's bound on the coefficients needs. No step is
+    /// probabilistic. A 16x16 Sylvester matrix of two degree-8 polynomials with degree-8
+    /// coefficients takes milliseconds (docs/bezoutian.md), where fraction-free elimination on
+    /// rational polynomials ([`PolyMatrix::det_bareiss`]) took 38 s.
     ///
     /// ```
     /// # use bezoutian::{PolyMatrix, UniPoly};
@@ -207,9 +214,7 @@ impl PolyMatrix<BigRational> {
     /// assert_eq!(m.det().coeffs(), &[q(-1, 1), q(1, 1), q(2, 1)]);
     /// ```
     pub fn det(&self) -> UniPoly<BigRational> {
-        // Bareiss divisions are exact over a field of exact numbers; the error branch
-        // cannot be taken with rational coefficients.
-        self.det_bareiss().unwrap_or_else(|_| UniPoly::zero())
+        self.det_with_degree_bound(None)
     }
 }
 
@@ -233,12 +238,7 @@ impl PolyMatrix<f64> {
     /// assert!((d.eval(&1.5) - 1.0 * 1.0 * 1.0 * 3.0).abs() < 1e-12); // eigenvalues of I + 0.5 (J - I) shifted
     /// ```
     pub fn det(&self) -> UniPoly<f64> {
-        if self.n <= 3 {
-            return cofactor_det(self);
-        }
-        let c = self.map(|x| Complex64::new(*x, 0.0));
-        let d = interpolated_det(&c);
-        UniPoly::new(d.iter().map(|z| z.re).collect())
+        self.det_with_degree_bound(None)
     }
 }
 
@@ -252,10 +252,58 @@ impl PolyMatrix<Complex64> {
     /// assert_eq!(m.det().coeffs(), &[C::new(0.0, 1.0), C::new(1.0, 0.0)]);
     /// ```
     pub fn det(&self) -> UniPoly<Complex64> {
-        if self.n <= 3 {
-            return cofactor_det(self);
+        self.det_with_degree_bound(None)
+    }
+}
+
+/// Coefficient types whose polynomial matrices have a determinant here: exact (multi-modular)
+/// for [`BigRational`], numeric (evaluation at roots of unity) for `f64` and [`Complex64`].
+/// Sealed.
+pub trait PolyDet: Coeff + sealed::Sealed {
+    /// `det m`, knowing (when `Some`) that its degree is below `bound`: then `bound`
+    /// evaluations suffice whatever the entries' degrees (used by the Kronecker substitution
+    /// of [`crate::resultant`]).
+    fn poly_det(m: &PolyMatrix<Self>, bound: Option<usize>) -> UniPoly<Self>;
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for num_complex::Complex64 {}
+    impl Sealed for num_rational::BigRational {}
+}
+
+impl PolyDet for BigRational {
+    fn poly_det(m: &PolyMatrix<Self>, bound: Option<usize>) -> UniPoly<Self> {
+        let e: Vec<Vec<BigRational>> = m.entries.iter().map(|p| p.coeffs().to_vec()).collect();
+        UniPoly::new(crate::modp::rational_poly_det(&e, m.n, bound))
+    }
+}
+
+impl PolyDet for f64 {
+    fn poly_det(m: &PolyMatrix<Self>, bound: Option<usize>) -> UniPoly<Self> {
+        if m.n <= 3 {
+            return cofactor_det(m);
         }
-        UniPoly::new(interpolated_det(self))
+        let c = m.map(|x| Complex64::new(*x, 0.0));
+        let d = interpolated_det(&c, bound);
+        UniPoly::new(d.iter().map(|z| z.re).collect())
+    }
+}
+
+impl PolyDet for Complex64 {
+    fn poly_det(m: &PolyMatrix<Self>, bound: Option<usize>) -> UniPoly<Self> {
+        if m.n <= 3 {
+            return cofactor_det(m);
+        }
+        UniPoly::new(interpolated_det(m, bound))
+    }
+}
+
+impl<T: PolyDet> PolyMatrix<T> {
+    /// The determinant ([`PolyDet::poly_det`]) when its degree is known to be below `bound`.
+    pub(crate) fn det_with_degree_bound(&self, bound: Option<usize>) -> UniPoly<T> {
+        T::poly_det(self, bound)
     }
 }
 
@@ -274,39 +322,7 @@ fn cofactor_det<T: Coeff>(m: &PolyMatrix<T>) -> UniPoly<T> {
     }
 }
 
-/// Determinant of a dense complex matrix (row-major, consumed) by partial-pivot LU.
-pub(crate) fn complex_det(mut a: Vec<Complex64>, n: usize) -> Complex64 {
-    let mut det = Complex64::new(1.0, 0.0);
-    for k in 0..n {
-        let (p, pv) = (k..n)
-            .map(|i| (i, a[i * n + k].norm()))
-            .fold((k, -1.0), |b, x| if x.1 > b.1 { x } else { b });
-        if pv <= 0.0 {
-            return Complex64::new(0.0, 0.0);
-        }
-        if p != k {
-            for j in 0..n {
-                a.swap(k * n + j, p * n + j);
-            }
-            det = -det;
-        }
-        let piv = a[k * n + k];
-        det *= piv;
-        for i in k + 1..n {
-            let f = a[i * n + k] / piv;
-            if f.norm() == 0.0 {
-                continue;
-            }
-            for j in k + 1..n {
-                let t = a[k * n + j];
-                a[i * n + j] -= f * t;
-            }
-        }
-    }
-    det
-}
-
-fn interpolated_det(m: &PolyMatrix<Complex64>) -> Vec<Complex64> {
+fn interpolated_det(m: &PolyMatrix<Complex64>, known: Option<usize>) -> Vec<Complex64> {
     let n = m.n;
     let bound: usize = (0..n)
         .map(|i| {
@@ -316,11 +332,11 @@ fn interpolated_det(m: &PolyMatrix<Complex64>) -> Vec<Complex64> {
                 .unwrap_or(0)
         })
         .sum();
-    let npts = bound + 1;
+    let npts = known.map_or(bound + 1, |k| k.min(bound + 1)).max(1);
     let mut vals = Vec::with_capacity(npts);
     for k in 0..npts {
         let w = Complex64::from_polar(1.0, 2.0 * std::f64::consts::PI * k as f64 / npts as f64);
-        vals.push(complex_det(m.eval(&w), n));
+        vals.push(Lu::new(m.eval(&w), n, 0.0).det());
     }
     let vmax = vals.iter().map(|v| v.norm()).fold(0.0, f64::max);
     let thresh = 8.0 * npts as f64 * f64::EPSILON * vmax;

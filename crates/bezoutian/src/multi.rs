@@ -150,6 +150,10 @@ impl<T: Coeff> MultiPoly<T> {
     pub fn terms(&self) -> impl Iterator<Item = (&Vec<u32>, &T)> {
         self.terms.iter()
     }
+    /// The coefficient of `x^e` (`None` when absent).
+    pub(crate) fn coeff_of(&self, e: &[u32]) -> Option<&T> {
+        self.terms.get(e)
+    }
     /// Number of non-zero terms.
     ///
     /// ```
@@ -595,6 +599,89 @@ impl<T: Coeff> Neg for MultiPoly<T> {
     type Output = MultiPoly<T>;
     fn neg(self) -> MultiPoly<T> {
         -&self
+    }
+}
+
+/// `p` written with the given variable names, as [`parse_system`](crate::parse_system)
+/// reads it ([`MultiPoly::display_with`]).
+#[derive(Debug)]
+pub struct DisplayWith<'a, T, S> {
+    poly: &'a MultiPoly<T>,
+    names: &'a [S],
+}
+
+impl<T: Coeff> MultiPoly<T> {
+    /// The polynomial written with `names[i]` for variable `i` (`x{i}` beyond the slice):
+    /// terms by decreasing total degree, `3*x^2*y - 1/2*y + 2`; complex coefficients in
+    /// parentheses. For real and rational coefficients the text parses back to the same
+    /// polynomial ([`parse_system_with`](crate::parse_system_with)).
+    ///
+    /// ```
+    /// use bezoutian::{parse_system_with, MultiPoly};
+    /// let p = MultiPoly::from_terms(2, vec![(vec![2, 1], 3.0), (vec![0, 1], -0.5), (vec![0, 0], 2.0)]).unwrap();
+    /// assert_eq!(p.display_with(&["x", "y"]).to_string(), "3*x^2*y - 0.5*y + 2");
+    /// assert_eq!(p.to_string(), "3*x0^2*x1 - 0.5*x1 + 2");
+    /// let q = parse_system_with(&["x", "y"], &p.display_with(&["x", "y"]).to_string()).unwrap();
+    /// assert_eq!(q[0].map(|c| bezoutian::Coeff::to_c64(c).re), p);
+    /// ```
+    pub fn display_with<'a, S: AsRef<str>>(&'a self, names: &'a [S]) -> DisplayWith<'a, T, S> {
+        DisplayWith { poly: self, names }
+    }
+}
+
+impl<T: Coeff, S: AsRef<str>> std::fmt::Display for DisplayWith<'_, T, S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let p = self.poly;
+        if p.is_zero() {
+            return write!(f, "0");
+        }
+        let mut terms: Vec<(&Vec<u32>, &T)> = p.terms().collect();
+        // decreasing total degree, then decreasing lexicographic
+        terms.sort_by(|a, b| {
+            let (da, db): (u32, u32) = (a.0.iter().sum(), b.0.iter().sum());
+            db.cmp(&da).then(b.0.cmp(a.0))
+        });
+        for (k, (e, c)) in terms.into_iter().enumerate() {
+            let z = c.to_c64();
+            let real = z.im == 0.0;
+            let negative = real && z.re < 0.0;
+            let mag = if negative { -c.clone() } else { c.clone() };
+            match (k, negative) {
+                (0, true) => write!(f, "-")?,
+                (0, false) => {}
+                (_, true) => write!(f, " - ")?,
+                (_, false) => write!(f, " + ")?,
+            }
+            let mono: Vec<String> = e
+                .iter()
+                .enumerate()
+                .filter(|(_, d)| **d > 0)
+                .map(|(v, &d)| {
+                    let name = self
+                        .names
+                        .get(v)
+                        .map_or_else(|| format!("x{v}"), |s| s.as_ref().to_string());
+                    if d == 1 { name } else { format!("{name}^{d}") }
+                })
+                .collect();
+            let coef = if real { format!("{mag}") } else { format!("({mag})") };
+            if mono.is_empty() {
+                write!(f, "{coef}")?;
+            } else if mag == T::one() {
+                write!(f, "{}", mono.join("*"))?;
+            } else {
+                write!(f, "{coef}*{}", mono.join("*"))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<T: Coeff> std::fmt::Display for MultiPoly<T> {
+    /// Written with the variable names `x0, x1, ..` ([`MultiPoly::display_with`]).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: [&str; 0] = [];
+        self.display_with(&names).fmt(f)
     }
 }
 

@@ -7,7 +7,7 @@
 //! products are accumulated in a hash map keyed by the packed exponent.
 
 use crate::coeff::Coeff;
-use crate::error::BezoutianError;
+use crate::error::{BezoutianError, BudgetStage};
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
@@ -50,10 +50,9 @@ impl Layout {
         let total: u32 = bits.iter().sum();
         if total > 64 {
             return Err(BezoutianError::WorkBudgetExceeded {
-                stage: "Dixon polynomial exponent packing",
+                stage: BudgetStage::ExponentPacking,
                 needed: total as usize,
                 budget: 64,
-                detail: "the degree bounds of the Dixon polynomial need more than 64 bits of exponent; the system is far too large for this method".into(),
             });
         }
         let mut shift = Vec::with_capacity(bits.len());
@@ -142,12 +141,9 @@ pub(crate) fn det<T: Coeff>(
                 work += m[k][j].len() * minor.len();
                 if work > budget {
                     return Err(BezoutianError::WorkBudgetExceeded {
-                        stage: "Dixon polynomial (determinant expansion)",
+                        stage: BudgetStage::DeterminantExpansion { side: n },
                         needed: work,
                         budget,
-                        detail: format!(
-                            "more than {budget} coefficient products in the {n}x{n} cancellation determinant"
-                        ),
                     });
                 }
                 let negate = (t & ((1u64 << j) - 1)).count_ones() % 2 == 1;

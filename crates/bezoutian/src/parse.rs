@@ -1,6 +1,6 @@
 //! Plain-text polynomial systems: one polynomial per line.
 
-use crate::error::BezoutianError;
+use crate::error::{BezoutianError, ParseErrorKind};
 use crate::multi::MultiPoly;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -13,12 +13,8 @@ enum Tok {
     Op(char),
 }
 
-fn perr(line: usize, column: usize, message: impl Into<String>) -> BezoutianError {
-    BezoutianError::Parse {
-        line,
-        column,
-        message: message.into(),
-    }
+fn perr(line: usize, column: usize, kind: ParseErrorKind) -> BezoutianError {
+    BezoutianError::Parse { line, column, kind }
 }
 
 fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
@@ -52,22 +48,22 @@ fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
                 }
                 let et: String = cs[es..i].iter().collect();
                 exp = et.parse().map_err(|_| {
-                    perr(line, col, format!("bad exponent in number '{text}e{et}'"))
+                    perr(line, col, ParseErrorKind::MalformedNumber(format!("{text}e{et}")))
                 })?;
                 if exp.abs() > 4000 {
-                    return Err(perr(line, col, "decimal exponent too large"));
+                    return Err(perr(line, col, ParseErrorKind::ExponentTooLarge));
                 }
             }
             let mut parts = text.split('.');
             let ip = parts.next().unwrap_or("");
             let fp = parts.next().unwrap_or("");
             if parts.next().is_some() || (ip.is_empty() && fp.is_empty()) {
-                return Err(perr(line, col, format!("malformed number '{text}'")));
+                return Err(perr(line, col, ParseErrorKind::MalformedNumber(text.clone())));
             }
             let digits = format!("{ip}{fp}");
             let mant: BigInt = digits
                 .parse()
-                .map_err(|_| perr(line, col, format!("malformed number '{text}'")))?;
+                .map_err(|_| perr(line, col, ParseErrorKind::MalformedNumber(text.clone())))?;
             let e10 = exp - fp.len() as i64;
             let ten = BigInt::from(10);
             let val = if e10 >= 0 {
@@ -86,7 +82,7 @@ fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
             out.push((Tok::Op(c), col));
             i += 1;
         } else {
-            return Err(perr(line, col, format!("unexpected character '{c}'")));
+            return Err(perr(line, col, ParseErrorKind::UnexpectedCharacter(c)));
         }
     }
     Ok(out)
@@ -109,7 +105,7 @@ impl Parser<'_> {
     }
     fn expr(&mut self, depth: usize) -> Result<MultiPoly<BigRational>, BezoutianError> {
         if depth > 200 {
-            return Err(perr(self.line, self.col(), "expression nested too deeply"));
+            return Err(perr(self.line, self.col(), ParseErrorKind::NestedTooDeeply));
         }
         let n = self.vars.len();
         let mut acc = MultiPoly::zero(n);
@@ -156,11 +152,7 @@ impl Parser<'_> {
                     let c = match f.terms().next() {
                         Some((e, c)) if f.len() == 1 && e.iter().all(|&k| k == 0) => c.clone(),
                         _ => {
-                            return Err(perr(
-                                self.line,
-                                col,
-                                "can only divide by a non-zero constant",
-                            ));
+                            return Err(perr(self.line, col, ParseErrorKind::DivisionByNonConstant));
                         }
                     };
                     acc = acc.scale(&(BigRational::one() / c));
@@ -183,17 +175,13 @@ impl Parser<'_> {
                     v.to_integer()
                 }
                 _ => {
-                    return Err(perr(
-                        self.line,
-                        col,
-                        "exponent must be an integer literal between 0 and 64",
-                    ));
+                    return Err(perr(self.line, col, ParseErrorKind::BadPower));
                 }
             };
             self.pos += 1;
             let k: u32 = k
                 .try_into()
-                .map_err(|_| perr(self.line, col, "exponent out of range"))?;
+                .map_err(|_| perr(self.line, col, ParseErrorKind::BadPower))?;
             let mut r = MultiPoly::constant(self.vars.len(), BigRational::one());
             for _ in 0..k {
                 r = &r * &base;
@@ -216,7 +204,7 @@ impl Parser<'_> {
                     .vars
                     .iter()
                     .position(|v| *v == name)
-                    .ok_or_else(|| perr(self.line, col, "unknown variable"))?;
+                    .ok_or_else(|| perr(self.line, col, ParseErrorKind::UnknownVariable(name.clone())))?;
                 MultiPoly::var(n, i)
             }
             Some(Tok::Op('(')) => {
@@ -227,7 +215,7 @@ impl Parser<'_> {
                         self.pos += 1;
                         Ok(e)
                     }
-                    _ => Err(perr(self.line, self.col(), "expected ')'")),
+                    _ => Err(perr(self.line, self.col(), ParseErrorKind::ExpectedClosingParenthesis)),
                 }
             }
             Some(Tok::Op('-')) => {
@@ -235,8 +223,8 @@ impl Parser<'_> {
                 let a = self.power(depth + 1)?;
                 Ok(-a)
             }
-            Some(Tok::Op(c)) => Err(perr(self.line, col, format!("unexpected '{c}'"))),
-            None => Err(perr(self.line, col, "unexpected end of line")),
+            Some(Tok::Op(c)) => Err(perr(self.line, col, ParseErrorKind::UnexpectedOperator(c))),
+            None => Err(perr(self.line, col, ParseErrorKind::UnexpectedEnd)),
         }
     }
 }
@@ -244,7 +232,8 @@ impl Parser<'_> {
 /// Parses one polynomial per line (`1.5*x^2 - 3*x*y + 2`, `(-0.25)*t1^2*t2`, `3/4*x`,
 /// `1e-3*y`); blank lines and lines starting with `#` are skipped. Coefficients are exact
 /// rationals (decimals are read exactly). Variables are identifiers made of letters,
-/// digits and `_` (starting with a letter), numbered in order of first appearance.
+/// digits and `_` (starting with a letter or `_`), numbered in order of first appearance; to
+/// fix their order, declare them with [`parse_system_with`].
 ///
 /// ```
 /// use bezoutian::parse_system;
@@ -260,46 +249,95 @@ impl Parser<'_> {
 pub fn parse_system(
     text: &str,
 ) -> Result<(Vec<String>, Vec<MultiPoly<BigRational>>), BezoutianError> {
-    let mut lines = Vec::new();
+    let lines = lex_lines(text)?;
     let mut vars: Vec<String> = Vec::new();
-    for (k, l) in text.lines().enumerate() {
-        let t = l.trim();
-        if t.is_empty() || t.starts_with('#') {
-            continue;
-        }
-        let toks = lex(l, k + 1)?;
-        for (t, _) in &toks {
+    for (_, _, toks) in &lines {
+        for (t, _) in toks {
             if let Tok::Ident(s) = t {
                 if !vars.contains(s) {
                     vars.push(s.clone());
                 }
             }
         }
-        lines.push((k + 1, l.chars().count() + 1, toks));
     }
+    let polys = parse_lines(&lines, &vars)?;
+    Ok((vars, polys))
+}
+
+/// Parses one polynomial per line (the grammar of [`parse_system`]) in the declared
+/// variables: variable `i` of every polynomial is `vars[i]`, whatever order the text uses, and
+/// a variable that does not occur still counts. An identifier that is not declared is an error.
+///
+/// ```
+/// use bezoutian::parse_system_with;
+/// use num_rational::BigRational;
+/// let p = parse_system_with(&["x1", "x2", "x3"], "x1*x3 - x2\nx3 - 1\nx1 + x2").unwrap();
+/// assert_eq!(p.len(), 3);
+/// assert_eq!(p[1].degree_in(2), Some(1)); // x3 is variable 2
+/// let q = |n: i64| BigRational::from_integer(n.into());
+/// assert_eq!(p[0].eval(&[q(2), q(5), q(3)]).unwrap(), q(1));
+/// let err = parse_system_with(&["x", "y"], "x + z").unwrap_err();
+/// assert_eq!(err.to_string(), "line 1, column 5: unknown variable 'z'");
+/// ```
+///
+/// # Errors
+/// [`BezoutianError::Parse`] naming the line and column, with
+/// [`ParseErrorKind::UnknownVariable`] for an undeclared identifier and
+/// [`ParseErrorKind::BadVariableName`] (line 0) for a declared name that is not an identifier
+/// or is declared twice.
+pub fn parse_system_with<S: AsRef<str>>(
+    vars: &[S],
+    text: &str,
+) -> Result<Vec<MultiPoly<BigRational>>, BezoutianError> {
+    let vars: Vec<String> = vars.iter().map(|v| v.as_ref().to_string()).collect();
+    for (k, v) in vars.iter().enumerate() {
+        let mut cs = v.chars();
+        let ok = cs.next().is_some_and(|c| c.is_alphabetic() || c == '_')
+            && cs.all(|c| c.is_alphanumeric() || c == '_')
+            && !vars[..k].contains(v);
+        if !ok {
+            return Err(perr(0, k + 1, ParseErrorKind::BadVariableName(v.clone())));
+        }
+    }
+    let lines = lex_lines(text)?;
+    parse_lines(&lines, &vars)
+}
+
+/// One tokenised line: its number, the column past its end, its tokens.
+type Line = (usize, usize, Vec<(Tok, usize)>);
+
+fn lex_lines(text: &str) -> Result<Vec<Line>, BezoutianError> {
+    let mut lines = Vec::new();
+    for (k, l) in text.lines().enumerate() {
+        let t = l.trim();
+        if t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        lines.push((k + 1, l.chars().count() + 1, lex(l, k + 1)?));
+    }
+    if lines.is_empty() {
+        return Err(perr(1, 1, ParseErrorKind::Empty));
+    }
+    Ok(lines)
+}
+
+fn parse_lines(lines: &[Line], vars: &[String]) -> Result<Vec<MultiPoly<BigRational>>, BezoutianError> {
     let mut polys = Vec::new();
-    for (line, end_col, toks) in &lines {
+    for (line, end_col, toks) in lines {
         let mut p = Parser {
             toks,
             pos: 0,
             line: *line,
-            vars: &vars,
+            vars,
             end_col: *end_col,
         };
         let e = p.expr(0)?;
         if p.pos != toks.len() {
-            return Err(perr(
-                *line,
-                p.col(),
-                "unexpected token after the polynomial",
-            ));
+            return Err(perr(*line, p.col(), ParseErrorKind::TrailingInput));
         }
         polys.push(e);
     }
-    if polys.is_empty() {
-        return Err(perr(1, 1, "no polynomial in the input"));
-    }
-    Ok((vars, polys))
+    Ok(polys)
 }
 
 #[cfg(test)]
@@ -318,12 +356,27 @@ mod tests {
             p[1].eval(&[q(0, 1), q(0, 1), q(2, 1), q(1, 1)]).unwrap(),
             q(-1, 1)
         );
-        for bad in ["x**2", "x^y", "(x", "x / y", "2..3", "x $ 1", "x^100", ""] {
+        for bad in ["x**2", "x^y", "(x", "x / y", "2..3", "x $ 1", "x^100", "", "x 1"] {
             assert!(parse_system(bad).is_err(), "{bad}");
         }
         match parse_system("x\ny + (").unwrap_err() {
-            BezoutianError::Parse { line, .. } => assert_eq!(line, 2),
+            BezoutianError::Parse { line, kind, .. } => {
+                assert_eq!(line, 2);
+                assert_eq!(kind, ParseErrorKind::UnexpectedEnd);
+            }
             e => panic!("{e}"),
         }
+        assert!(matches!(
+            parse_system_with(&["x", "x"], "x"),
+            Err(BezoutianError::Parse { kind: ParseErrorKind::BadVariableName(_), .. })
+        ));
+        assert!(matches!(
+            parse_system_with(&["1x"], "x"),
+            Err(BezoutianError::Parse { kind: ParseErrorKind::BadVariableName(_), .. })
+        ));
+        // declared order, an unused variable still counts
+        let p = parse_system_with(&["b", "a", "c"], "a - 2*b").unwrap();
+        assert_eq!(p[0].nvars(), 3);
+        assert_eq!(p[0].degree_in(1), Some(1));
     }
 }

@@ -10,7 +10,8 @@
 //! pencil is solved again in complex arithmetic, then with faer's default (blocked)
 //! parameters, before giving up with [`BezoutianError::PencilResidual`].
 
-use crate::error::BezoutianError;
+use crate::error::{BezoutianError, ResidualCheck};
+use crate::lu::Lu;
 use faer::diag::{Diag, DiagMut};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::evd::ComputeEigenvectors;
@@ -19,7 +20,15 @@ use faer::{Auto, Mat, MatMut, MatRef, Par, Spec};
 use num_complex::Complex64;
 
 /// Tolerances of [`generalized_eigen_checked`] and [`polynomial_eigen_checked`].
+///
+/// ```
+/// use bezoutian::PencilOptions;
+/// let o = PencilOptions::default().with_residual_tol(1e-11);
+/// assert_eq!(o.residual_tol, 1e-11);
+/// assert_eq!(o.infinite_tol, PencilOptions::default().infinite_tol);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct PencilOptions {
     /// Every eigenpair must have backward error
     /// `‖(βA − αB)v‖ / ((|β|‖A‖ + |α|‖B‖)‖v‖) <= residual_tol` (Frobenius norms).
@@ -37,6 +46,21 @@ impl Default for PencilOptions {
             residual_tol: 1e-9,
             infinite_tol: 1e-12,
         }
+    }
+}
+
+impl PencilOptions {
+    /// Sets [`PencilOptions::residual_tol`].
+    #[must_use]
+    pub fn with_residual_tol(mut self, tol: f64) -> Self {
+        self.residual_tol = tol;
+        self
+    }
+    /// Sets [`PencilOptions::infinite_tol`].
+    #[must_use]
+    pub fn with_infinite_tol(mut self, tol: f64) -> Self {
+        self.infinite_tol = tol;
+        self
     }
 }
 
@@ -169,11 +193,8 @@ pub(crate) fn settle_vector_unit() {
     std::hint::black_box(b[(0, 0)]);
 }
 
-fn linalg_error(what: &'static str, e: impl std::fmt::Debug) -> BezoutianError {
-    BezoutianError::Linalg {
-        what,
-        detail: format!("{e:?}"),
-    }
+fn linalg_error(what: &'static str, _: gevd::GevdError) -> BezoutianError {
+    BezoutianError::Linalg { what }
 }
 
 type Raw = (Vec<Complex64>, Vec<Complex64>, Mat<Complex64>);
@@ -320,6 +341,10 @@ fn pair_residual(p: Normed<'_>, al: Complex64, be: Complex64, v: &[Complex64]) -
     let den = be.norm() * na + al.norm() * nb;
     if den > 0.0 {
         num.sqrt() / den
+    } else if num == 0.0 {
+        // a zero pencil side met by a zero eigenvalue coordinate (e.g. `B = 0`, `β = 0`: every
+        // eigenvalue infinite): the equation `(βA − αB)v = 0` holds exactly
+        0.0
     } else {
         f64::INFINITY
     }
@@ -336,52 +361,12 @@ fn kernel_vector(pencil: Normed<'_>, al: Complex64, be: Complex64) -> Option<Vec
     let n = a.nrows();
     let m = Mat::<Complex64>::from_fn(n, n, |i, j| be * a[(i, j)] - al * b[(i, j)]);
     let floor = f64::EPSILON * (be.norm() * na + al.norm() * nb).max(f64::MIN_POSITIVE);
-    // LU with partial pivoting, row-major copy
-    let mut lu: Vec<Complex64> = (0..n * n).map(|t| m[(t / n, t % n)]).collect();
-    let mut perm: Vec<usize> = (0..n).collect();
-    for c in 0..n {
-        let p = (c..n).max_by(|&x, &y| lu[x * n + c].norm().total_cmp(&lu[y * n + c].norm()))?;
-        if p != c {
-            for j in 0..n {
-                lu.swap(c * n + j, p * n + j);
-            }
-            perm.swap(c, p);
-        }
-        if lu[c * n + c].norm() < floor {
-            lu[c * n + c] = Complex64::new(floor, 0.0);
-        }
-        let piv = lu[c * n + c];
-        for i in c + 1..n {
-            let f = lu[i * n + c] / piv;
-            lu[i * n + c] = f;
-            for j in c + 1..n {
-                let t = lu[c * n + j];
-                lu[i * n + j] -= f * t;
-            }
-        }
-    }
-    let solve = |rhs: &[Complex64]| -> Vec<Complex64> {
-        let mut y: Vec<Complex64> = perm.iter().map(|&p| rhs[p]).collect();
-        for i in 0..n {
-            for j in 0..i {
-                let t = lu[i * n + j] * y[j];
-                y[i] -= t;
-            }
-        }
-        for i in (0..n).rev() {
-            for j in i + 1..n {
-                let t = lu[i * n + j] * y[j];
-                y[i] -= t;
-            }
-            y[i] /= lu[i * n + i];
-        }
-        y
-    };
+    let lu = Lu::new((0..n * n).map(|t| m[(t / n, t % n)]).collect(), n, floor);
     let mut x: Vec<Complex64> = (0..n)
         .map(|i| Complex64::new(1.0 + 0.37 * i as f64, 0.21 * (i % 5) as f64))
         .collect();
     for _ in 0..2 {
-        x = solve(&x);
+        x = lu.solve(&x)?;
         let xn = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         if !(xn > 0.0 && xn.is_finite()) {
             break;
@@ -518,7 +503,7 @@ fn generalized_eigen_unsettled<T: PencilScalar>(
             what: "pencil entries",
         });
     }
-    let mut tried = Vec::new();
+    let mut tried = 0;
     let mut best = f64::INFINITY;
     let mut last_linalg = None;
     let routes: &[QzRoute] = if T::REAL {
@@ -540,10 +525,10 @@ fn generalized_eigen_unsettled<T: PencilScalar>(
             QzRoute::ComplexUnblocked => qz_cplx(ac.as_ref(), bc.as_ref(), true),
             QzRoute::ComplexDefault => qz_cplx(ac.as_ref(), bc.as_ref(), false),
         };
+        tried += 1;
         let raw = match raw {
             Ok(r) => r,
             Err(e) => {
-                tried.push(format!("{route:?}: no convergence"));
                 last_linalg = Some(e);
                 continue;
             }
@@ -558,10 +543,7 @@ fn generalized_eigen_unsettled<T: PencilScalar>(
                     size: n,
                 });
             }
-            Err(worst) => {
-                tried.push(format!("{route:?}: worst {worst:.2e}"));
-                best = best.min(worst);
-            }
+            Err(worst) => best = best.min(worst),
         }
     }
     if best.is_infinite() {
@@ -573,7 +555,7 @@ fn generalized_eigen_unsettled<T: PencilScalar>(
         size: n,
         residual: best,
         tolerance: opts.residual_tol,
-        detail: tried.join("; "),
+        check: ResidualCheck::Eigenpairs { routes: tried },
     })
 }
 
@@ -631,53 +613,15 @@ pub fn polynomial_eigen_checked<T: PencilScalar>(
     coeffs: &[Mat<T>],
     opts: &PencilOptions,
 ) -> Result<PolyEigen, BezoutianError> {
-    if coeffs.len() < 2 {
-        return Err(BezoutianError::ZeroPolynomial {
-            what: "matrix polynomial of degree >= 1",
-        });
-    }
-    let r = coeffs[0].nrows();
-    if let Some(m) = coeffs.iter().find(|m| m.nrows() != r || m.ncols() != r) {
-        return Err(BezoutianError::DimensionMismatch {
-            what: "matrix polynomial coefficient size",
-            expected: r,
-            found: m.nrows().max(m.ncols()),
-        });
-    }
-    let d = coeffs.len() - 1;
-    let size = r * d;
-    let scale = coeffs
-        .iter()
-        .map(|m| frob(Mat::<Complex64>::from_fn(r, r, |i, j| m[(i, j)].c64()).as_ref()))
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
-    let mut a = Mat::<Complex64>::zeros(size, size);
-    let mut b = Mat::<Complex64>::zeros(size, size);
-    for blk in 0..d - 1 {
-        for i in 0..r {
-            a[(blk * r + i, (blk + 1) * r + i)] = Complex64::new(1.0, 0.0);
-            b[(blk * r + i, blk * r + i)] = Complex64::new(1.0, 0.0);
-        }
-    }
-    for i in 0..r {
-        for j in 0..r {
-            for (blk, m) in coeffs.iter().take(d).enumerate() {
-                a[((d - 1) * r + i, blk * r + j)] = -m[(i, j)].c64() / scale;
-            }
-            b[((d - 1) * r + i, (d - 1) * r + j)] = coeffs[d][(i, j)].c64() / scale;
-        }
-    }
+    let poly = MatrixPolynomial::new(coeffs)?;
+    let (a, b) = poly.companion();
     let lin = if T::REAL {
-        let ar = Mat::<f64>::from_fn(size, size, |i, j| a[(i, j)].re);
-        let br = Mat::<f64>::from_fn(size, size, |i, j| b[(i, j)].re);
+        let ar = Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)].re);
+        let br = Mat::<f64>::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)].re);
         generalized_eigen_checked(ar.as_ref(), br.as_ref(), opts)?
     } else {
         generalized_eigen_checked(a.as_ref(), b.as_ref(), opts)?
     };
-    let norms: Vec<f64> = coeffs
-        .iter()
-        .map(|m| frob(Mat::<Complex64>::from_fn(r, r, |i, j| m[(i, j)].c64()).as_ref()))
-        .collect();
     let mut pairs = Vec::new();
     let mut infinite = 0;
     for p in &lin.pairs {
@@ -685,16 +629,92 @@ pub fn polynomial_eigen_checked<T: PencilScalar>(
             infinite += 1;
             continue;
         };
-        // v = [w; λw; ..; λ^{d-1} w]: the first block for |λ| <= 1, the last otherwise
+        pairs.push(poly.checked_pair(lam, &p.vector, opts)?);
+    }
+    Ok(PolyEigen {
+        pairs,
+        infinite,
+        linearization: lin,
+    })
+}
+
+/// `M(λ) = sum_k M_k λ^k` in complex arithmetic, with the norms of its coefficients.
+struct MatrixPolynomial {
+    /// Coefficients `M_0..M_d` (each `r x r`).
+    m: Vec<Mat<Complex64>>,
+    /// Frobenius norms of the `M_k`.
+    norms: Vec<f64>,
+    r: usize,
+}
+
+impl MatrixPolynomial {
+    fn new<T: PencilScalar>(coeffs: &[Mat<T>]) -> Result<Self, BezoutianError> {
+        if coeffs.len() < 2 {
+            return Err(BezoutianError::ZeroPolynomial {
+                what: "matrix polynomial of degree >= 1",
+            });
+        }
+        let r = coeffs[0].nrows();
+        if let Some(m) = coeffs.iter().find(|m| m.nrows() != r || m.ncols() != r) {
+            return Err(BezoutianError::DimensionMismatch {
+                what: "matrix polynomial coefficient size",
+                expected: r,
+                found: m.nrows().max(m.ncols()),
+            });
+        }
+        let m: Vec<Mat<Complex64>> = coeffs
+            .iter()
+            .map(|c| Mat::<Complex64>::from_fn(r, r, |i, j| c[(i, j)].c64()))
+            .collect();
+        let norms = m.iter().map(|c| frob(c.as_ref())).collect();
+        Ok(MatrixPolynomial { m, norms, r })
+    }
+
+    /// The block companion pencil `(A, B)` of size `r d`, scaled by the largest coefficient
+    /// norm: `A = [[0, I, ..], .., [-M_0, .., -M_{d-1}]]`, `B = diag(I, .., I, M_d)`.
+    fn companion(&self) -> (Mat<Complex64>, Mat<Complex64>) {
+        let (r, d) = (self.r, self.m.len() - 1);
+        let size = r * d;
+        let scale = self.norms.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let mut a = Mat::<Complex64>::zeros(size, size);
+        let mut b = Mat::<Complex64>::zeros(size, size);
+        for blk in 0..d - 1 {
+            for i in 0..r {
+                a[(blk * r + i, (blk + 1) * r + i)] = Complex64::new(1.0, 0.0);
+                b[(blk * r + i, blk * r + i)] = Complex64::new(1.0, 0.0);
+            }
+        }
+        for i in 0..r {
+            for j in 0..r {
+                for (blk, m) in self.m.iter().take(d).enumerate() {
+                    a[((d - 1) * r + i, blk * r + j)] = -m[(i, j)] / scale;
+                }
+                b[((d - 1) * r + i, (d - 1) * r + j)] = self.m[d][(i, j)] / scale;
+            }
+        }
+        (a, b)
+    }
+
+    /// The kernel vector of `M(λ)` read from the linearization's eigenvector
+    /// `v = [w; λw; ..; λ^{d-1} w]` (first block for `|λ| <= 1`, the last otherwise), checked
+    /// on `M` itself: `‖M(λ) w‖ / (sum_k |λ|^k ‖M_k‖ ‖w‖) <= residual_tol` or an error.
+    fn checked_pair(
+        &self,
+        lam: Complex64,
+        v: &[Complex64],
+        opts: &PencilOptions,
+    ) -> Result<PolyEigenpair, BezoutianError> {
+        let (r, d) = (self.r, self.m.len() - 1);
+        let size = r * d;
         let blk = if lam.norm() <= 1.0 { 0 } else { d - 1 };
-        let mut w: Vec<Complex64> = p.vector[blk * r..(blk + 1) * r].to_vec();
+        let mut w: Vec<Complex64> = v[blk * r..(blk + 1) * r].to_vec();
         let wn = w.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         if wn == 0.0 {
             return Err(BezoutianError::PencilResidual {
                 size,
                 residual: f64::INFINITY,
                 tolerance: opts.residual_tol,
-                detail: "a companion eigenvector has a zero block".into(),
+                check: ResidualCheck::ZeroBlock,
             });
         }
         for z in w.iter_mut() {
@@ -703,12 +723,12 @@ pub fn polynomial_eigen_checked<T: PencilScalar>(
         let mut mw = vec![Complex64::new(0.0, 0.0); r];
         let mut pow = Complex64::new(1.0, 0.0);
         let mut den = 0.0;
-        for (k, m) in coeffs.iter().enumerate() {
+        for (k, m) in self.m.iter().enumerate() {
             for i in 0..r {
-                let s: Complex64 = (0..r).map(|j| m[(i, j)].c64() * w[j]).sum();
+                let s: Complex64 = (0..r).map(|j| m[(i, j)] * w[j]).sum();
                 mw[i] += pow * s;
             }
-            den += pow.norm() * norms[k];
+            den += pow.norm() * self.norms[k];
             pow *= lam;
         }
         let residual =
@@ -718,18 +738,13 @@ pub fn polynomial_eigen_checked<T: PencilScalar>(
                 size,
                 residual,
                 tolerance: opts.residual_tol,
-                detail: format!("matrix polynomial residual at λ = {lam}"),
+                check: ResidualCheck::MatrixPolynomial { eigenvalue: lam },
             });
         }
-        pairs.push(PolyEigenpair {
+        Ok(PolyEigenpair {
             value: lam,
             vector: w,
             residual,
-        });
+        })
     }
-    Ok(PolyEigen {
-        pairs,
-        infinite,
-        linearization: lin,
-    })
 }

@@ -1,7 +1,9 @@
 //! Sylvester and Cayley–Bézout matrices of two polynomials in an eliminated variable.
 
 use crate::coeff::Coeff;
-use crate::matrix::PolyMatrix;
+use crate::error::BezoutianError;
+use crate::matrix::{PolyDet, PolyMatrix};
+use crate::multi::MultiPoly;
 use crate::uni::UniPoly;
 
 fn trimmed<T: Coeff>(f: &[UniPoly<T>]) -> &[UniPoly<T>] {
@@ -91,6 +93,112 @@ pub fn sylvester_matrix<T: Coeff>(f: &[UniPoly<T>], g: &[UniPoly<T>]) -> PolyMat
     s
 }
 
+/// The resultant `Res_var(f, g)` of two multivariate polynomials: the determinant of their
+/// Sylvester matrix in the variable `var`, a polynomial in the other variables (same
+/// `nvars`, `var` absent). It vanishes exactly where `f` and `g`, as polynomials in `var`,
+/// have a common root or both leading coefficients vanish.
+///
+/// The Sylvester entries are polynomials in the other variables; they are mapped to one
+/// variable `t` by the Kronecker substitution `x_v = t^{w_v}`, `w_v = prod_{u < v} (D_u + 1)`
+/// with `D_v = deg_var(g) deg_v(f) + deg_var(f) deg_v(g)` bounding the resultant's degree in
+/// `x_v` (so the substitution is one-to-one on its monomials), and the univariate determinant
+/// is computed with `prod (D_v + 1)` evaluations: exactly over the rationals (multi-modular,
+/// [`PolyMatrix::<BigRational>::det`](crate::PolyMatrix)), numerically at roots of unity over
+/// `f64` and complex numbers. Conventions: `Res(c, g) = c^{deg g}` for `f = c` free of `var`,
+/// `Res(0, g) = 0`, and 1 when both are free of `var`.
+///
+/// ```
+/// use bezoutian::{parse_system_with, resultant};
+/// // x^2 + y^2 - 1 and x - y: eliminating x leaves 2 y^2 - 1
+/// let p = parse_system_with(&["x", "y"], "x^2 + y^2 - 1\nx - y").unwrap();
+/// let r = resultant(&p[0], &p[1], 0).unwrap();
+/// assert_eq!(r.display_with(&["x", "y"]).to_string(), "2*y^2 - 1");
+/// // three variables: Res_z(z^2 - x y, z - x - y) = (x + y)^2 - x y
+/// let q = parse_system_with(&["x", "y", "z"], "z^2 - x*y\nz - x - y").unwrap();
+/// let r = resultant(&q[0], &q[1], 2).unwrap();
+/// assert_eq!(r.display_with(&["x", "y", "z"]).to_string(), "x^2 + x*y + y^2");
+/// ```
+///
+/// # Errors
+/// [`BezoutianError::BadVariable`] if `var` is out of range,
+/// [`BezoutianError::DimensionMismatch`] if `f` and `g` have different variable counts,
+/// [`BezoutianError::WorkBudgetExceeded`] is not used: the cost is the Sylvester size cubed
+/// times `prod (D_v + 1)`.
+pub fn resultant<T: PolyDet>(
+    f: &MultiPoly<T>,
+    g: &MultiPoly<T>,
+    var: usize,
+) -> Result<MultiPoly<T>, BezoutianError> {
+    let nvars = f.nvars();
+    if g.nvars() != nvars {
+        return Err(BezoutianError::DimensionMismatch {
+            what: "variable count of the two polynomials",
+            expected: nvars,
+            found: g.nvars(),
+        });
+    }
+    if var >= nvars {
+        return Err(BezoutianError::BadVariable {
+            index: var,
+            detail: "resultant variable out of range",
+        });
+    }
+    if f.is_zero() || g.is_zero() {
+        return Ok(MultiPoly::zero(nvars));
+    }
+    let fc = f.as_univariate_in(var)?;
+    let gc = g.as_univariate_in(var)?;
+    let (m, n) = (fc.len() - 1, gc.len() - 1);
+    // degree bounds of the resultant in the other variables, and the Kronecker weights
+    let deg = |c: &[MultiPoly<T>], v: usize| c.iter().filter_map(|p| p.degree_in(v)).max().unwrap_or(0);
+    let mut weights = vec![0u64; nvars];
+    let mut radix = vec![0u64; nvars];
+    let mut w: u64 = 1;
+    for v in (0..nvars).filter(|&v| v != var) {
+        let d = n as u64 * u64::from(deg(&fc, v)) + m as u64 * u64::from(deg(&gc, v));
+        weights[v] = w;
+        radix[v] = d + 1;
+        w = w.checked_mul(d + 1).ok_or(BezoutianError::BadVariable {
+            index: v,
+            detail: "resultant degrees too large for the Kronecker substitution",
+        })?;
+    }
+    let total = usize::try_from(w).map_err(|_| BezoutianError::BadVariable {
+        index: var,
+        detail: "resultant degrees too large for the Kronecker substitution",
+    })?;
+    let kron = |p: &MultiPoly<T>| -> UniPoly<T> {
+        let mut c: Vec<T> = Vec::new();
+        for (e, a) in p.terms() {
+            let k: u64 = e.iter().zip(&weights).map(|(&x, &wv)| u64::from(x) * wv).sum();
+            let k = k as usize;
+            if c.len() <= k {
+                c.resize(k + 1, T::zero());
+            }
+            c[k] = c[k].clone() + a.clone();
+        }
+        UniPoly::new(c)
+    };
+    let fu: Vec<UniPoly<T>> = fc.iter().map(kron).collect();
+    let gu: Vec<UniPoly<T>> = gc.iter().map(kron).collect();
+    let det = sylvester_matrix(&fu, &gu).det_with_degree_bound(Some(total));
+    // decode t^k -> prod x_v^{e_v} (mixed radix)
+    let mut out = MultiPoly::zero(nvars);
+    for (k, c) in det.coeffs().iter().enumerate() {
+        if c.is_zero() || k >= total {
+            continue;
+        }
+        let mut rest = k as u64;
+        let mut e = vec![0u32; nvars];
+        for v in (0..nvars).filter(|&v| v != var) {
+            e[v] = (rest % radix[v]) as u32;
+            rest /= radix[v];
+        }
+        out.add_term(e, c.clone());
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -114,6 +222,30 @@ mod tests {
         // symmetric
         let bm = cayley_bezout_matrix(&f, &g);
         assert_eq!(bm.get(0, 1), bm.get(1, 0));
+    }
+    #[test]
+    fn multivariate_resultant_exact_and_numeric() {
+        // f = x y z - 1, g = x + y + z - 3 eliminating z: x y (3 - x - y) - 1
+        let t = |e: [u32; 3], c: i64| (e.to_vec(), q(c));
+        let f = MultiPoly::from_terms(3, vec![t([1, 1, 1], 1), t([0, 0, 0], -1)]).unwrap();
+        let g = MultiPoly::from_terms(3, vec![t([1, 0, 0], 1), t([0, 1, 0], 1), t([0, 0, 1], 1), t([0, 0, 0], -3)]).unwrap();
+        let r = resultant(&f, &g, 2).unwrap();
+        let want = MultiPoly::from_terms(
+            3,
+            vec![t([1, 1, 0], 3), t([2, 1, 0], -1), t([1, 2, 0], -1), t([0, 0, 0], -1)],
+        )
+        .unwrap();
+        assert!(r == want || r == -want.clone(), "{r}");
+        let rf = resultant(&f.map(|c| crate::Coeff::to_c64(c).re), &g.map(|c| crate::Coeff::to_c64(c).re), 2).unwrap();
+        for (e, c) in want.terms() {
+            let got = rf.terms().find(|(f, _)| *f == e).map_or(0.0, |(_, v)| v.abs());
+            assert!((got - crate::Coeff::to_c64(c).re.abs()).abs() < 1e-12, "{rf}");
+        }
+        // conventions
+        let c = MultiPoly::constant(3, q(2));
+        assert_eq!(resultant(&c, &g, 2).unwrap(), MultiPoly::constant(3, q(2)));
+        assert!(resultant(&MultiPoly::zero(3), &g, 2).unwrap().is_zero());
+        assert!(resultant(&f, &g, 3).is_err());
     }
     #[test]
     fn resultant_vanishes_at_common_root() {

@@ -7,18 +7,31 @@ use num_complex::Complex64;
 
 /// How the root approximations are obtained before clustering.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum RootMethod {
     /// Aberth–Ehrlich simultaneous iteration started from the Newton-polygon radii
-    /// (Bini's initialisation). Fast for small degrees (a few µs at degree 8).
+    /// (Bini's initialisation). Fast for small degrees (a few µs at degree 8), but on
+    /// ill-conditioned real roots it can stop at complex pairs whose backward error is at
+    /// rounding level (Wilkinson's polynomial of degree 20: 16 of its 20 integer roots reported
+    /// non-real, errors up to 1.4).
     Aberth,
-    /// Eigenvalues of the balanced companion matrix (faer's Hessenberg QR), then
-    /// `polish_iterations` Aberth–Ehrlich steps on the original polynomial.
+    /// Eigenvalues of the balanced companion matrix (faer's Hessenberg QR, real arithmetic for
+    /// real coefficients, so real roots come out as real eigenvalues), then
+    /// `polish_iterations` Aberth–Ehrlich steps on the original polynomial. The default.
     Companion,
 }
 
 /// Tolerances of [`univariate_roots`]. All are relative, so the results do not depend on
 /// the scaling of the polynomial.
+///
+/// ```
+/// use bezoutian::{RootMethod, RootOptions};
+/// let o = RootOptions::default().with_method(RootMethod::Aberth).with_zero_coeff_tol(0.0);
+/// assert_eq!(o.method, RootMethod::Aberth);
+/// assert_eq!(RootOptions::default().method, RootMethod::Companion);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct RootOptions {
     /// Low-order coefficients `c_0..c_{k-1}` with `|c_i| <= zero_coeff_tol * max_j |c_j|`
     /// are taken as exact zeros, giving a root at 0 of multiplicity `k` exactly.
@@ -39,15 +52,16 @@ pub struct RootOptions {
     /// the midpoint of two distinct roots a relative distance `δ` apart it is about `δ²`,
     /// so distinct roots closer than about `3e-7` relative are reported as one double root.
     pub cluster_residual_tol: f64,
-    /// A root `z` is real when `|Im z| <= real_tol * max(1, |z|) + cluster radius`.
-    /// Default `1e-8` (simple roots come out with `|Im| ~ 1e-16 |z|`; the margin covers
-    /// ill-conditioned ones).
+    /// Realness, when the inclusion discs do not decide it (see [`univariate_roots`]): a root
+    /// `z` is real when `|Im z| <= real_tol * max(1, |z|) + cluster radius`. Default `1e-8`
+    /// (simple roots come out with `|Im| ~ 1e-16 |z|`; the margin covers ill-conditioned ones
+    /// and the split of a multiple real root into a complex pair by rounding).
     pub real_tol: f64,
     /// Maximum Aberth–Ehrlich sweeps from the initial guesses. Default 200.
     pub max_iterations: usize,
     /// Aberth–Ehrlich sweeps applied after the companion eigenvalues. Default 3.
     pub polish_iterations: usize,
-    /// Root approximation method. Default [`RootMethod::Aberth`].
+    /// Root approximation method. Default [`RootMethod::Companion`].
     pub method: RootMethod,
 }
 
@@ -60,13 +74,59 @@ impl Default for RootOptions {
             real_tol: 1e-8,
             max_iterations: 200,
             polish_iterations: 3,
-            method: RootMethod::Aberth,
+            method: RootMethod::Companion,
         }
+    }
+}
+
+impl RootOptions {
+    /// Sets [`RootOptions::zero_coeff_tol`].
+    #[must_use]
+    pub fn with_zero_coeff_tol(mut self, tol: f64) -> Self {
+        self.zero_coeff_tol = tol;
+        self
+    }
+    /// Sets [`RootOptions::cluster_tol`].
+    #[must_use]
+    pub fn with_cluster_tol(mut self, tol: f64) -> Self {
+        self.cluster_tol = tol;
+        self
+    }
+    /// Sets [`RootOptions::cluster_residual_tol`].
+    #[must_use]
+    pub fn with_cluster_residual_tol(mut self, tol: f64) -> Self {
+        self.cluster_residual_tol = tol;
+        self
+    }
+    /// Sets [`RootOptions::real_tol`].
+    #[must_use]
+    pub fn with_real_tol(mut self, tol: f64) -> Self {
+        self.real_tol = tol;
+        self
+    }
+    /// Sets [`RootOptions::max_iterations`].
+    #[must_use]
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n;
+        self
+    }
+    /// Sets [`RootOptions::polish_iterations`].
+    #[must_use]
+    pub fn with_polish_iterations(mut self, n: usize) -> Self {
+        self.polish_iterations = n;
+        self
+    }
+    /// Sets [`RootOptions::method`].
+    #[must_use]
+    pub fn with_method(mut self, method: RootMethod) -> Self {
+        self.method = method;
+        self
     }
 }
 
 /// One distinct root (a cluster of numerically coincident roots).
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Root {
     /// The root (the cluster mean, Newton-polished on `p^(m-1)` for multiple roots).
     /// The imaginary part is set to exactly 0 when the root is classified real.
@@ -75,20 +135,33 @@ pub struct Root {
     pub multiplicity: usize,
     /// Relative backward error `|p(z)| / sum_i |c_i| |z|^i` at `value`.
     pub residual: f64,
-    /// The tolerance on `|Im z|` used for the realness decision of this root.
+    /// The tolerance on `|Im z|` used for the realness decision of this root (when the
+    /// inclusion discs decided, `0.0` for real and `inf` for non-real).
     pub real_tolerance: f64,
-    /// `|Im z| <= real_tolerance`.
+    /// The root is real (see [`univariate_roots`] for the rule).
     pub is_real: bool,
 }
 
 /// Every complex root of `p` with multiplicities and realness.
 ///
 /// Low-order coefficients negligible relative to the largest (see
-/// [`RootOptions::zero_coeff_tol`]) are deflated as a root at 0; the rest is solved by
-/// Aberth–Ehrlich iteration or by the eigenvalues of the balanced companion matrix
+/// [`RootOptions::zero_coeff_tol`]) are deflated as a root at 0; the rest is solved by the
+/// eigenvalues of the balanced companion matrix (default) or by Aberth–Ehrlich iteration
 /// (see [`RootMethod`]), then approximations are clustered
 /// ([`RootOptions::cluster_tol`], [`RootOptions::cluster_residual_tol`]).
 /// Roots are sorted by real part, then imaginary part.
+///
+/// **Realness.** For real coefficients each simple root is first decided by the inclusion
+/// discs of Braess and Hadeler: with approximations `z_1..z_m` of all roots, the discs
+/// `D_i = D(z_i, m |p(z_i)| / |c_m prod_{j != i} (z_i - z_j)|)` (`|p(z_i)|` enlarged by its
+/// rounding bound) contain every root, and a component made of `k` discs holds `k` roots. A
+/// disc that misses the real axis holds a non-real root; a disc whose mirror-symmetric hull
+/// `D(Re z_i, r_i + |Im z_i|)` meets no other disc holds exactly one root, which is then real
+/// (its conjugate is a root in the same hull). Only when the discs cannot decide (overlapping
+/// discs: multiple or very close roots, or roots so ill-conditioned that rounding hides
+/// them) is the tolerance rule of [`RootOptions::real_tol`] used. Wilkinson's polynomials
+/// `prod_{k=1}^{n} (x - k)` with `n <= 20` come out with all roots real
+/// (`tests/corpus.rs`).
 ///
 /// ```
 /// use bezoutian::{univariate_roots, RootOptions, UniPoly};
@@ -177,7 +250,11 @@ pub fn complex_roots(
                 z
             }
         };
-        out.extend(cluster(q, &approx, opts));
+        let mut found = cluster(q, &approx, opts);
+        if q.iter().all(|c| c.im == 0.0) {
+            repair_real(q, &mut found);
+        }
+        out.extend(found);
     }
     out.sort_by(|a, b| {
         a.value
@@ -224,15 +301,13 @@ pub fn companion_eigenvalues(q: &[Complex64]) -> Result<Vec<Complex64>, Bezoutia
     balance(&mut a, m);
     let ev = if real {
         let mat = Mat::<f64>::from_fn(m, m, |i, j| a[i * m + j].re);
-        mat.eigenvalues().map_err(|e| BezoutianError::Linalg {
+        mat.eigenvalues().map_err(|_| BezoutianError::Linalg {
             what: "companion eigenvalues",
-            detail: format!("{e:?}"),
         })?
     } else {
         let mat = Mat::<Complex64>::from_fn(m, m, |i, j| a[i * m + j]);
-        mat.eigenvalues().map_err(|e| BezoutianError::Linalg {
+        mat.eigenvalues().map_err(|_| BezoutianError::Linalg {
             what: "companion eigenvalues",
-            detail: format!("{e:?}"),
         })?
     };
     Ok(ev.into_iter().map(|z| Complex64::new(z.re, z.im)).collect())
@@ -439,7 +514,186 @@ fn derive(q: &[Complex64], k: usize) -> Vec<Complex64> {
     v
 }
 
+/// The Braess–Hadeler inclusion radii of the approximations `z` of all roots of `q`
+/// (see [`univariate_roots`]); `inf` where a product vanishes.
+fn inclusion_radii(q: &[Complex64], z: &[Complex64]) -> Vec<f64> {
+    let m = z.len() as f64;
+    let lead = q.last().map_or(0.0, |c| c.norm());
+    z.iter()
+        .enumerate()
+        .map(|(i, &zi)| {
+            // |q(z_i)| plus Horner's rounding bound 2 m eps sum |c_k| |z_i|^k, in a scaled form
+            // safe from overflow: divide by |z_i|^m when |z_i| > 1
+            let (val, bound, scale) = if zi.norm() <= 1.0 {
+                let mut p = Complex64::new(0.0, 0.0);
+                let mut a = 0.0;
+                for c in q.iter().rev() {
+                    p = p * zi + c;
+                    a = a * zi.norm() + c.norm();
+                }
+                (p.norm(), a, 1.0)
+            } else {
+                let w = zi.inv();
+                let mut p = Complex64::new(0.0, 0.0);
+                let mut a = 0.0;
+                for c in q.iter() {
+                    p = p * w + c;
+                    a = a * w.norm() + c.norm();
+                }
+                (p.norm(), a, zi.norm())
+            };
+            let num = val + 2.0 * (m + 1.0) * f64::EPSILON * bound;
+            // |q(z_i)| = val |z_i|^m and prod |z_i - z_j| = |z_i|^(m-1) prod |z_i - z_j| / |z_i|
+            // when |z_i| > 1: the radius is m val |z_i| / (|c_m| prod |z_i - z_j| / |z_i|)
+            let mut den = lead;
+            for (j, &zj) in z.iter().enumerate() {
+                if j != i {
+                    den *= (zi - zj).norm() / scale;
+                }
+            }
+            if den > 0.0 && den.is_finite() {
+                m * num * scale / den
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect()
+}
+
+/// Degree up to which the exact real-root isolation runs ([`crate::real_roots`]).
+const MAX_STURM_DEGREE: usize = 200;
+
+/// For a real polynomial whose inclusion discs left some simple root undecided (overlapping
+/// discs: an ill-conditioned or a very close root), the distinct real roots are counted and
+/// isolated exactly ([`crate::real_roots`]). Those not already accounted for by a root the
+/// discs certified real, or by a multiple real root, replace the nearest undecided simple
+/// roots, real or not (a pair of rounding-split conjugates becomes the two real roots it hid;
+/// an inaccurate real approximation becomes the nearest `f64` to its root).
+fn repair_real(q: &[Complex64], roots: &mut [Root]) {
+    let undecided = |r: &Root| r.multiplicity == 1 && r.real_tolerance.is_finite() && r.real_tolerance > 0.0;
+    if !roots.iter().any(undecided) {
+        return;
+    }
+    let re: Vec<f64> = q.iter().map(|c| c.re).collect();
+    let Some(exact) = crate::real_roots::real_roots(&re, MAX_STURM_DEGREE) else {
+        return;
+    };
+    let mut claimed: Vec<bool> = roots.iter().map(|r| !undecided(r)).collect();
+    let explained = |x: f64| {
+        roots.iter().any(|r| {
+            r.is_real
+                && !undecided(r)
+                && (r.value.re - x).abs() <= r.real_tolerance.max(1e-6 * x.abs().max(1.0))
+        })
+    };
+    let missing: Vec<f64> = exact.into_iter().filter(|&x| !explained(x)).collect();
+    for x in missing {
+        let best = (0..roots.len())
+            .filter(|&i| !claimed[i])
+            .min_by(|&a, &b| (roots[a].value - x).norm().total_cmp(&(roots[b].value - x).norm()));
+        if let Some(i) = best {
+            claimed[i] = true;
+            let v = Complex64::new(x, 0.0);
+            roots[i] = Root {
+                value: v,
+                multiplicity: 1,
+                residual: backward_error(q, v),
+                real_tolerance: 0.0,
+                is_real: true,
+            };
+        }
+    }
+}
+
+/// Realness of a simple root by the inclusion discs (`Some` when they decide).
+fn disc_realness(i: usize, z: &[Complex64], radii: &[f64]) -> Option<bool> {
+    let (zi, ri) = (z[i], radii[i]);
+    if !ri.is_finite() {
+        return None;
+    }
+    if zi.im.abs() > ri {
+        return Some(false);
+    }
+    let hull = ri + zi.im.abs();
+    let centre = Complex64::new(zi.re, 0.0);
+    let alone = z
+        .iter()
+        .zip(radii)
+        .enumerate()
+        .all(|(j, (&zj, &rj))| j == i || (zj - centre).norm() > hull + rj);
+    alone.then_some(true)
+}
+
+/// Two certified simple roots closer than this (relative to `max(1, |z|)`) may still be one
+/// cluster (a multiple root is determined only to about `sqrt(eps)`, and rounding splits it);
+/// the same resolution as [`crate::SolveOptions::resolution`].
+const RESOLUTION: f64 = 1e-7;
+
+/// Smale's α-test for a root approximation `z` of `q` (see `solve`'s certification): the
+/// radius of a ball around `z` holding a simple root, `None` if not certified. Computed on
+/// `q` rescaled to `|z| = 1` (the test does not depend on the scale of the variable).
+fn certified_radius(q: &[Complex64], z: Complex64) -> Option<f64> {
+    let d = q.len() - 1;
+    let lam = z.norm().max(1.0);
+    // q'_k = q_k lam^k, normalised to a largest modulus of 1 (logarithms: no overflow)
+    let logs: Vec<f64> = q
+        .iter()
+        .enumerate()
+        .map(|(k, c)| c.norm().ln() + k as f64 * lam.ln())
+        .collect();
+    let top = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !top.is_finite() {
+        return None;
+    }
+    let qs: Vec<Complex64> = q
+        .iter()
+        .zip(&logs)
+        .map(|(c, l)| if c.norm() == 0.0 { Complex64::new(0.0, 0.0) } else { c / c.norm() * (l - top).exp() })
+        .collect();
+    let w = z / lam;
+    // Taylor coefficients at w by repeated synthetic division
+    let mut a = qs.clone();
+    let mut t = Vec::with_capacity(d + 1);
+    for _ in 0..=d {
+        let mut acc = Complex64::new(0.0, 0.0);
+        let mut next = vec![Complex64::new(0.0, 0.0); a.len().saturating_sub(1)];
+        for j in (0..a.len()).rev() {
+            acc = acc * w + a[j];
+            if j > 0 {
+                next[j - 1] = acc;
+            }
+        }
+        t.push(acc);
+        a = next;
+        if a.is_empty() {
+            break;
+        }
+    }
+    let t1 = t.get(1)?.norm();
+    if t1 == 0.0 {
+        return None;
+    }
+    let round = 2.0 * (d as f64 + 1.0) * f64::EPSILON * qs.iter().map(|c| c.norm()).sum::<f64>();
+    let beta = (t[0].norm() + round) / t1;
+    let gamma = t
+        .iter()
+        .enumerate()
+        .skip(2)
+        .map(|(k, c)| (c.norm() / t1).powf(1.0 / (k as f64 - 1.0)))
+        .fold(0.0, f64::max);
+    (beta * gamma < 0.1).then_some(2.0 * beta * lam)
+}
+
 fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
+    let real_poly = q.iter().all(|c| c.im == 0.0);
+    let radii = inclusion_radii(q, z);
+    let certified: Vec<Option<f64>> = z.iter().map(|&w| certified_radius(q, w)).collect();
+    let simple_apart = |a: Complex64, b: Complex64| -> bool {
+        let ra = z.iter().position(|w| *w == a).and_then(|i| certified[i]);
+        let rb = z.iter().position(|w| *w == b).and_then(|i| certified[i]);
+        let scale = a.norm().max(b.norm()).max(1.0);
+        matches!((ra, rb), (Some(x), Some(y)) if (a - b).norm() > (x + y).max(RESOLUTION * scale))
+    };
     let mean_mod = z.iter().map(|w| w.norm()).sum::<f64>() / z.len().max(1) as f64;
     // clusters: (members)
     let mut groups: Vec<Vec<Complex64>> = z.iter().map(|w| vec![*w]).collect();
@@ -470,6 +724,11 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
             }
         }
         let Some((_, a, b)) = best else { break };
+        if groups[a].len() == 1 && groups[b].len() == 1 && simple_apart(groups[a][0], groups[b][0]) {
+            // two certified simple roots with disjoint balls: distinct, however close
+            rejected.push((means[a], means[b]));
+            continue;
+        }
         let mut merged = groups[a].clone();
         merged.extend_from_slice(&groups[b]);
         let c = mean(&merged);
@@ -485,6 +744,13 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
         .into_iter()
         .map(|g| {
             let mu = g.len();
+            let disc = if real_poly && mu == 1 {
+                z.iter()
+                    .position(|w| *w == g[0])
+                    .and_then(|i| disc_realness(i, z, &radii))
+            } else {
+                None
+            };
             let mut c = mean(&g);
             let radius = g.iter().map(|w| (w - c).norm()).fold(0.0, f64::max);
             if mu > 1 {
@@ -505,8 +771,14 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
                     }
                 }
             }
-            let real_tolerance = opts.real_tol * c.norm().max(1.0) + radius;
-            let is_real = c.im.abs() <= real_tolerance;
+            let (real_tolerance, is_real) = match disc {
+                Some(true) => (0.0, true),
+                Some(false) => (f64::INFINITY, false),
+                None => {
+                    let t = opts.real_tol * c.norm().max(1.0) + radius;
+                    (t, c.im.abs() <= t)
+                }
+            };
             if is_real {
                 c.im = 0.0;
             }

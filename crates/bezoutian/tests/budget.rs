@@ -58,13 +58,7 @@ fn a_product_budget_stops_the_determinant_expansion() {
         }
         polys.push(MultiPoly::from_terms(n, terms).unwrap());
     }
-    let opts = SolveOptions {
-        budget: WorkBudget {
-            max_products: 1000,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let opts = SolveOptions::default().with_budget(WorkBudget::default().with_max_products(1000));
     let e = solve_system(&polys, &opts).unwrap_err();
     assert!(
         matches!(e, BezoutianError::WorkBudgetExceeded { budget: 1000, .. }),

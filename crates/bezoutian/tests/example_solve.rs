@@ -107,11 +107,17 @@ fn complex_only_roots_are_reported_as_not_real() {
 }
 
 #[test]
-fn a_system_without_isolated_solutions_is_refused() {
-    let (code, _, err) = solve("x*y\nx*(y - 1)\n");
-    assert_ne!(code, Some(0));
-    assert!(!err.is_empty());
-    assert!(!err.contains("panicked"), "{err}");
+fn outcomes_without_isolated_solutions_are_reported() {
+    // the line x = 0 only
+    let (code, v, err) = solve("x*y\nx*(y - 1)\n");
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(v["status"], "positive_dimensional");
+    assert!(roots(&v).is_empty());
+    // two concentric circles: no solution, said so
+    let (code, v, err) = solve("x^2 + y^2 - 1\nx^2 + y^2 - 4\n");
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(v["status"], "none");
+    assert!(v["reason"].as_str().unwrap().contains("infinity"), "{v}");
 }
 
 #[test]

@@ -142,7 +142,7 @@ fn the_solvers_own_pencils_at_100_and_144_rows() {
             "{:e}",
             r.worst_pencil_residual
         );
-        assert_eq!(r.roots.iter().map(|x| x.multiplicity).sum::<usize>(), want);
-        assert!(r.roots.iter().all(|x| x.residual <= 1e-9));
+        assert_eq!(r.solutions.count(), want);
+        assert!(r.solutions.roots().iter().all(|x| x.residual <= 1e-9));
     }
 }

@@ -213,16 +213,17 @@ fn check(degrees: &[u32], seed: u64, complex: bool) -> Result<(), TestCaseError>
     let r = solve_system_report(&f, &SolveOptions::default())
         .map_err(|e| TestCaseError::fail(format!("{e}")))?;
     let bezout: usize = degrees.iter().map(|&d| d as usize).product();
-    let total: usize = r.roots.iter().map(|x| x.multiplicity).sum();
-    prop_assert_eq!(total, bezout, "{:?}", r.roots);
-    prop_assert_eq!(r.roots.len(), bezout);
-    for root in &r.roots {
+    let roots = r.solutions.roots();
+    let total: usize = roots.iter().map(|x| x.multiplicity).sum();
+    prop_assert_eq!(total, bezout, "{:?}", roots);
+    prop_assert_eq!(roots.len(), bezout);
+    for root in roots {
         prop_assert!(root.residual <= 1e-9, "residual {:e}", root.residual);
         prop_assert_eq!(root.multiplicity, 1);
     }
     for w in &want {
         let scale = w.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
-        let hit = r.roots.iter().find(|x| {
+        let hit = roots.iter().find(|x| {
             x.coords
                 .iter()
                 .zip(w)

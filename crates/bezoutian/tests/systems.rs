@@ -1,6 +1,6 @@
 //! Square systems: planted roots (property tests), no isolated solutions, exact vs numeric.
 use bezoutian::{
-    BezoutianError, MultiPoly, SolveOptions, UniPoly, cayley_bezout_matrix, dixon_resultant_exact,
+    BezoutianError, MultiPoly, SolveOptions, Solutions, UniPoly, cayley_bezout_matrix, dixon_resultant_exact,
     dixon_resultant_numeric, rational_from_f64, solve_system,
 };
 use num_complex::Complex64;
@@ -22,24 +22,38 @@ fn lin(n: usize, coef: &[f64], c0: f64) -> MultiPoly<f64> {
 /// Planted system in coordinates u = A x: the equations are products of affine factors
 /// in u (known roots), then x-coordinates are recovered via A^{-1}.
 /// equations: (u0 - a)(u0 - b) = 0, (u1 - c) + k (u0 - a) ... built from factors.
+/// Every planted root is found with its multiplicity: a planted double root is one root of
+/// multiplicity 2, or two certified simple roots within `1e-7` of it (the rounding of the
+/// coefficients to `f64` can split a double root into two simple ones `~1e-8` apart, which the
+/// α-test then proves distinct).
 fn check_roots(found: &[bezoutian::SystemRoot], want: &[(Vec<Complex64>, usize)]) {
     let total: usize = found.iter().map(|r| r.multiplicity).sum();
     let want_total: usize = want.iter().map(|w| w.1).sum();
     assert_eq!(total, want_total, "found {found:?}");
-    assert_eq!(found.len(), want.len(), "found {found:?}");
     for (w, m) in want {
         let scale = w.iter().map(|z| z.norm()).fold(1.0f64, f64::max);
-        let hit = found
+        let near: Vec<&bezoutian::SystemRoot> = found
             .iter()
-            .find(|r| {
+            .filter(|r| {
                 r.coords
                     .iter()
                     .zip(w)
-                    .all(|(a, b)| (a - b).norm() <= 1e-9 * scale)
+                    .all(|(a, b)| (a - b).norm() <= 1e-7 * scale)
             })
-            .unwrap_or_else(|| panic!("planted {w:?} not in {found:?}"));
-        assert_eq!(hit.multiplicity, *m, "{hit:?}");
-        assert_eq!(hit.is_real, w.iter().all(|z| z.im == 0.0), "{hit:?}");
+            .collect();
+        assert_eq!(
+            near.iter().map(|r| r.multiplicity).sum::<usize>(),
+            *m,
+            "planted {w:?} in {found:?}"
+        );
+        let real = w.iter().all(|z| z.im == 0.0);
+        for r in &near {
+            assert_eq!(r.is_real, real, "{r:?}");
+            assert!(r.multiplicity == *m || r.error_bound.is_some(), "{r:?}");
+            for (a, b) in r.coords.iter().zip(w) {
+                assert!((a - b).norm() <= if *m == 1 { 1e-9 } else { 1e-7 } * scale, "{r:?}");
+            }
+        }
     }
 }
 
@@ -64,7 +78,7 @@ proptest! {
         let f = &(&l1(0.0) * &l1(0.0)) - &(&l1(0.0).scale(&s) - &MultiPoly::constant(2, p));
         let (c, d) = if double { (r[2], r[2]) } else { (r[2], r[2] + 0.3 + r[3].abs()) };
         let g = &l2(-c) * &l2(-d);
-        let roots = solve_system(&[f, g], &SolveOptions::default()).unwrap();
+        let roots = solve_system(&[f, g], &SolveOptions::default()).unwrap().into_roots();
         // x = M^{-1} u
         let inv = |u0: Complex64, u1: f64| {
             let u1 = Complex64::new(u1, 0.0);
@@ -105,19 +119,14 @@ proptest! {
 }
 
 #[test]
-fn no_isolated_solutions_is_a_typed_error() {
+fn positive_dimensional_components_are_an_outcome_with_the_isolated_points() {
+    // x y = 0, x (y - 1) = 0: the line x = 0 and nothing else
     let xy = MultiPoly::from_terms(2, vec![(vec![1, 1], 1.0)]).unwrap();
     let xy1 = MultiPoly::from_terms(2, vec![(vec![1, 1], 1.0), (vec![1, 0], -1.0)]).unwrap();
     for random in [true, false] {
-        let opts = SolveOptions {
-            random_linear_form: random,
-            ..Default::default()
-        };
-        let r = solve_system(&[xy.clone(), xy1.clone()], &opts);
-        assert!(
-            matches!(r, Err(BezoutianError::IdenticallyVanishingResultant { .. })),
-            "{r:?}"
-        );
+        let opts = SolveOptions::default().with_random_linear_form(random);
+        let r = solve_system(&[xy.clone(), xy1.clone()], &opts).unwrap();
+        assert_eq!(r, Solutions::PositiveDimensional { isolated: vec![] }, "{r:?}");
     }
     // two polynomials sharing a curve: (x + y - 1)(x - 2), (x + y - 1)(y + 3)
     let l = MultiPoly::from_terms(
@@ -127,11 +136,13 @@ fn no_isolated_solutions_is_a_typed_error() {
     .unwrap();
     let a = MultiPoly::from_terms(2, vec![(vec![1, 0], 1.0), (vec![0, 0], -2.0)]).unwrap();
     let b = MultiPoly::from_terms(2, vec![(vec![0, 1], 1.0), (vec![0, 0], 3.0)]).unwrap();
-    let r = solve_system(&[&l * &a, &l * &b], &SolveOptions::default());
-    assert!(
-        matches!(r, Err(BezoutianError::IdenticallyVanishingResultant { .. })),
-        "{r:?}"
-    );
+    // the line x + y = 1 and the isolated point (2, -3)
+    let r = solve_system(&[&l * &a, &l * &b], &SolveOptions::default()).unwrap();
+    assert!(r.is_positive_dimensional(), "{r:?}");
+    assert_eq!(r.roots().len(), 1, "{r:?}");
+    let p = &r.roots()[0];
+    assert!((p.coords[0].re - 2.0).abs() < 1e-12 && (p.coords[1].re + 3.0).abs() < 1e-12);
+    assert!(p.multiplicity == 1 && p.is_real && p.error_bound.is_some());
     // the Bézoutian itself reports it: f = y x, g = (y - 1) x in x with coefficients in y
     let f = [UniPoly::<f64>::zero(), UniPoly::new(vec![0.0, 1.0])];
     let g = [UniPoly::<f64>::zero(), UniPoly::new(vec![-1.0, 1.0])];
@@ -156,7 +167,7 @@ fn three_quadrics_at_the_bezout_bound() {
     let g1 = &f1 + &f2.scale(&0.5);
     let g2 = &f2 - &f3.scale(&0.25);
     let g3 = &(&f3 + &f1.scale(&2.0)) + &f2;
-    let roots = solve_system(&[g1, g2, g3], &SolveOptions::default()).unwrap();
+    let roots = solve_system(&[g1, g2, g3], &SolveOptions::default()).unwrap().into_roots();
     let mut want = vec![];
     for x in [1.0, 2.0] {
         for y in [1.0, -1.0] {
@@ -209,7 +220,9 @@ fn stage1_curves_through_the_solver() {
         )
         .unwrap()
     };
-    let roots = solve_system(&[g(0.3, -0.6), g(-1.9, 0.52)], &SolveOptions::default()).unwrap();
+    let roots = solve_system(&[g(0.3, -0.6), g(-1.9, 0.52)], &SolveOptions::default())
+        .unwrap()
+        .into_roots();
     assert_eq!(
         roots.iter().map(|r| r.multiplicity).sum::<usize>(),
         8,
