@@ -12,7 +12,7 @@
 //! iff — under the KSY condition — they have a common root); for `n` polynomials in `n`
 //! variables the last variable is kept as the hidden one.
 use bezoutian::{
-    Coeff, SolveOptions, Solutions, dixon_resultant_exact, parse_system, solve_system,
+    Coeff, Solutions, SolveOptions, dixon_resultant_exact, parse_system, solve_system,
     solve_system_report,
 };
 use serde_json::{Value, json};

@@ -232,7 +232,11 @@ struct Cancellation<T> {
 }
 
 impl<T: Coeff> Cancellation<T> {
-    fn new(polys: &[MultiPoly<T>], eliminate: &[usize], nvars: usize) -> Result<Self, BezoutianError> {
+    fn new(
+        polys: &[MultiPoly<T>],
+        eliminate: &[usize],
+        nvars: usize,
+    ) -> Result<Self, BezoutianError> {
         let n = eliminate.len();
         let big = nvars + n;
         let map: Vec<usize> = (0..nvars).collect();
@@ -265,7 +269,11 @@ impl<T: Coeff> Cancellation<T> {
     fn degree_bound(m: &[Vec<MultiPoly<T>>], f: &dyn Fn(&[u32]) -> u32) -> u32 {
         let w: Vec<Vec<Option<u32>>> = m
             .iter()
-            .map(|r| r.iter().map(|p| p.terms().map(|(e, _)| f(e)).max()).collect())
+            .map(|r| {
+                r.iter()
+                    .map(|p| p.terms().map(|(e, _)| f(e)).max())
+                    .collect()
+            })
             .collect();
         assignment_max(&w).unwrap_or(0)
     }
@@ -316,7 +324,10 @@ fn minkowski_count<T: Coeff>(
     for row in m {
         let union: HashSet<Vec<u32>> = row
             .iter()
-            .flat_map(|p| p.terms().map(|(e, _)| vars.iter().map(|&v| e[v]).collect::<Vec<u32>>()))
+            .flat_map(|p| {
+                p.terms()
+                    .map(|(e, _)| vars.iter().map(|&v| e[v]).collect::<Vec<u32>>())
+            })
             .collect();
         let mut next: HashSet<Vec<u32>> = HashSet::new();
         for a in &acc {
@@ -370,7 +381,11 @@ pub(crate) fn dixon_core<T: Coeff>(
         .iter()
         .map(|r| {
             r.iter()
-                .map(|p| p.terms().map(|(e, c)| (layout.pack(e), c.clone())).collect())
+                .map(|p| {
+                    p.terms()
+                        .map(|(e, c)| (layout.pack(e), c.clone()))
+                        .collect()
+                })
                 .collect()
         })
         .collect();
@@ -736,13 +751,7 @@ pub fn dixon_resultant_exact(
         },
         crate::modp::rational_max_minor,
     );
-    resultant_of_minor(
-        &d,
-        m,
-        hidden,
-        selection,
-        PolyMatrix::<BigRational>::det,
-    )
+    resultant_of_minor(&d, m, hidden, selection, PolyMatrix::<BigRational>::det)
 }
 
 /// Numeric Dixon resultant: the maximal-rank submatrix is chosen by column-pivoted QR (faer)
@@ -771,13 +780,7 @@ pub fn dixon_resultant_numeric(
     let selection = numeric_selection(&d, &m, hidden.is_some(), rank_tol, |p, x| {
         p.eval(&x.re).to_c64()
     });
-    resultant_of_minor(
-        &d,
-        m,
-        hidden,
-        selection,
-        PolyMatrix::<f64>::det,
-    )
+    resultant_of_minor(&d, m, hidden, selection, PolyMatrix::<f64>::det)
 }
 
 /// Numeric rank / minor selection / KSY test at sample hidden values.

@@ -169,7 +169,9 @@ pub enum VanishingCause {
 impl fmt::Display for VanishingCause {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            VanishingCause::ZeroMatrix { rows, cols } => write!(f, "the {rows}x{cols} Dixon matrix is zero"),
+            VanishingCause::ZeroMatrix { rows, cols } => {
+                write!(f, "the {rows}x{cols} Dixon matrix is zero")
+            }
             VanishingCause::RankDeficientBezout { rows, cols, rank } => write!(
                 f,
                 "the {rows}x{cols} Bézout matrix has rank {rank} for every value of the hidden variable"
@@ -223,7 +225,11 @@ pub enum BudgetStage {
 impl fmt::Display for BudgetStage {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            BudgetStage::DixonSizeBound { variables, rows, cols } => write!(
+            BudgetStage::DixonSizeBound {
+                variables,
+                rows,
+                cols,
+            } => write!(
                 f,
                 "Dixon matrix size (bound from the supports before construction: {rows}x{cols} for {variables} eliminated variables; raise WorkBudget::max_dixon_side to try anyway)"
             ),
@@ -322,7 +328,10 @@ impl fmt::Display for ParseErrorKind {
             ParseErrorKind::ExponentTooLarge => write!(f, "decimal exponent too large"),
             ParseErrorKind::UnknownVariable(v) => write!(f, "unknown variable '{v}'"),
             ParseErrorKind::BadVariableName(v) => {
-                write!(f, "'{v}' is not a valid variable name, or is declared twice")
+                write!(
+                    f,
+                    "'{v}' is not a valid variable name, or is declared twice"
+                )
             }
             ParseErrorKind::ExpectedClosingParenthesis => write!(f, "expected ')'"),
             ParseErrorKind::UnexpectedOperator(c) => write!(f, "unexpected '{c}'"),

@@ -7,8 +7,8 @@
 //! value would be rounding noise (`u = 2^-53`).
 
 use crate::coeff::Coeff;
-use crate::multi::MultiPoly;
 use crate::lu::Lu;
+use crate::multi::MultiPoly;
 use num_complex::Complex64;
 
 /// A polynomial system compiled to flat arrays.
@@ -221,7 +221,11 @@ impl System {
     /// Taylor coefficients at `x` of total order `1..=order`: `f_i(x + v) = f_i(x) + sum_α
     /// t_iα v^α`; returns, per order `k`, the pairs `(α, [t_iα]_i)` (one column over the
     /// equations per multi-index).
-    pub(crate) fn taylor(&self, x: &[Complex64], order: u32) -> Vec<Vec<(Vec<u32>, Vec<Complex64>)>> {
+    pub(crate) fn taylor(
+        &self,
+        x: &[Complex64],
+        order: u32,
+    ) -> Vec<Vec<(Vec<u32>, Vec<Complex64>)>> {
         use std::collections::BTreeMap;
         let n = self.n;
         let m = self.len();

@@ -96,10 +96,10 @@ mod multi;
 mod packed;
 mod parse;
 mod pencil;
+mod real_roots;
 mod resultant;
 mod roots;
 mod solve;
-mod real_roots;
 mod template;
 mod uni;
 
@@ -129,7 +129,7 @@ pub use roots::{
     Root, RootMethod, RootOptions, companion_eigenvalues, complex_roots, univariate_roots,
 };
 pub use solve::{
-    NoSolution, SolveOptions, SolveReport, Solutions, SystemRoot, Termination, solve_system,
+    NoSolution, Solutions, SolveOptions, SolveReport, SystemRoot, Termination, solve_system,
     solve_system_report,
 };
 pub use template::{EliminationTemplate, TemplateOptions, TemplateRoot, TemplateSolve};

@@ -111,18 +111,6 @@ impl Lu {
         }
         d
     }
-
-    /// Smallest over largest pivot modulus: a cheap estimate of `σ_min / σ_max`, enough to
-    /// tell a regular matrix from a singular one (`0.0` when singular or empty).
-    pub(crate) fn pivot_ratio(&self) -> f64 {
-        let max = self.pivots.iter().copied().fold(0.0, f64::max);
-        let min = self.pivots.iter().copied().fold(f64::INFINITY, f64::min);
-        if max > 0.0 && min.is_finite() {
-            min / max
-        } else {
-            0.0
-        }
-    }
 }
 
 #[cfg(test)]
@@ -138,14 +126,12 @@ mod tests {
         assert!((lu.det() - c(-6.0)).norm() < 1e-15);
         let x = lu.solve(&[c(4.0), c(5.0)]).unwrap();
         assert!((x[0] - c(1.0)).norm() < 1e-15 && (x[1] - c(2.0)).norm() < 1e-15);
-        assert!(lu.pivot_ratio() > 0.5);
     }
     #[test]
     fn singular_matrix() {
         let lu = Lu::new(vec![c(1.0), c(2.0), c(2.0), c(4.0)], 2, 0.0);
         assert_eq!(lu.det(), c(0.0));
         assert!(lu.solve(&[c(1.0), c(1.0)]).is_none());
-        assert_eq!(lu.pivot_ratio(), 0.0);
         // lifted pivots: inverse iteration gives the kernel direction (2, -1)
         let lifted = Lu::new(vec![c(1.0), c(2.0), c(2.0), c(4.0)], 2, 1e-14);
         let v = lifted.solve(&[c(1.0), c(0.3)]).unwrap();

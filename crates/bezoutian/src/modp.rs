@@ -181,10 +181,10 @@ fn rank_mod(a: &[Vec<u64>], f: Field) -> (usize, Vec<usize>, Vec<usize>) {
 
 /// The least common multiple of the denominators of `row`, and the row times it (integers).
 fn integral_row<'a>(row: impl Iterator<Item = &'a BigRational> + Clone) -> (BigInt, Vec<BigInt>) {
-    let l = row
-        .clone()
-        .fold(BigInt::one(), |l, c| l.lcm(c.denom()));
-    let ints = row.map(|c| (c * BigRational::from_integer(l.clone())).to_integer()).collect();
+    let l = row.clone().fold(BigInt::one(), |l, c| l.lcm(c.denom()));
+    let ints = row
+        .map(|c| (c * BigRational::from_integer(l.clone())).to_integer())
+        .collect();
     (l, ints)
 }
 
@@ -271,7 +271,9 @@ fn horner(c: &[u64], t: u64, f: Field) -> u64 {
 /// values `vals[k]` at `t = k` (Newton's divided differences over the field).
 fn interpolate(vals: &[u64], f: Field) -> Vec<u64> {
     let n = vals.len();
-    let inv: Vec<u64> = (0..n as u64).map(|j| if j == 0 { 0 } else { f.inv(j) }).collect();
+    let inv: Vec<u64> = (0..n as u64)
+        .map(|j| if j == 0 { 0 } else { f.inv(j) })
+        .collect();
     let mut dd = vals.to_vec();
     for j in 1..n {
         for i in (j..n).rev() {
@@ -426,7 +428,10 @@ mod tests {
             vec![q(3, 1)],
             vec![q(0, 1), q(2, 1)],
         ];
-        assert_eq!(rational_poly_det(&e, 2, None), vec![q(-1, 1), q(1, 1), q(2, 1)]);
+        assert_eq!(
+            rational_poly_det(&e, 2, None),
+            vec![q(-1, 1), q(1, 1), q(2, 1)]
+        );
         // a zero row
         let z = vec![vec![], vec![], vec![q(1, 1)], vec![q(1, 1)]];
         assert!(rational_poly_det(&z, 2, None).is_empty());

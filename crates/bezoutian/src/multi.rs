@@ -664,7 +664,11 @@ impl<T: Coeff, S: AsRef<str>> std::fmt::Display for DisplayWith<'_, T, S> {
                     if d == 1 { name } else { format!("{name}^{d}") }
                 })
                 .collect();
-            let coef = if real { format!("{mag}") } else { format!("({mag})") };
+            let coef = if real {
+                format!("{mag}")
+            } else {
+                format!("({mag})")
+            };
             if mono.is_empty() {
                 write!(f, "{coef}")?;
             } else if mag == T::one() {

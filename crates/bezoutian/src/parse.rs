@@ -48,7 +48,11 @@ fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
                 }
                 let et: String = cs[es..i].iter().collect();
                 exp = et.parse().map_err(|_| {
-                    perr(line, col, ParseErrorKind::MalformedNumber(format!("{text}e{et}")))
+                    perr(
+                        line,
+                        col,
+                        ParseErrorKind::MalformedNumber(format!("{text}e{et}")),
+                    )
                 })?;
                 if exp.abs() > 4000 {
                     return Err(perr(line, col, ParseErrorKind::ExponentTooLarge));
@@ -58,7 +62,11 @@ fn lex(s: &str, line: usize) -> Result<Vec<(Tok, usize)>, BezoutianError> {
             let ip = parts.next().unwrap_or("");
             let fp = parts.next().unwrap_or("");
             if parts.next().is_some() || (ip.is_empty() && fp.is_empty()) {
-                return Err(perr(line, col, ParseErrorKind::MalformedNumber(text.clone())));
+                return Err(perr(
+                    line,
+                    col,
+                    ParseErrorKind::MalformedNumber(text.clone()),
+                ));
             }
             let digits = format!("{ip}{fp}");
             let mant: BigInt = digits
@@ -152,7 +160,11 @@ impl Parser<'_> {
                     let c = match f.terms().next() {
                         Some((e, c)) if f.len() == 1 && e.iter().all(|&k| k == 0) => c.clone(),
                         _ => {
-                            return Err(perr(self.line, col, ParseErrorKind::DivisionByNonConstant));
+                            return Err(perr(
+                                self.line,
+                                col,
+                                ParseErrorKind::DivisionByNonConstant,
+                            ));
                         }
                     };
                     acc = acc.scale(&(BigRational::one() / c));
@@ -200,11 +212,13 @@ impl Parser<'_> {
             }
             Some(Tok::Ident(name)) => {
                 self.pos += 1;
-                let i = self
-                    .vars
-                    .iter()
-                    .position(|v| *v == name)
-                    .ok_or_else(|| perr(self.line, col, ParseErrorKind::UnknownVariable(name.clone())))?;
+                let i = self.vars.iter().position(|v| *v == name).ok_or_else(|| {
+                    perr(
+                        self.line,
+                        col,
+                        ParseErrorKind::UnknownVariable(name.clone()),
+                    )
+                })?;
                 MultiPoly::var(n, i)
             }
             Some(Tok::Op('(')) => {
@@ -215,7 +229,11 @@ impl Parser<'_> {
                         self.pos += 1;
                         Ok(e)
                     }
-                    _ => Err(perr(self.line, self.col(), ParseErrorKind::ExpectedClosingParenthesis)),
+                    _ => Err(perr(
+                        self.line,
+                        self.col(),
+                        ParseErrorKind::ExpectedClosingParenthesis,
+                    )),
                 }
             }
             Some(Tok::Op('-')) => {
@@ -321,7 +339,10 @@ fn lex_lines(text: &str) -> Result<Vec<Line>, BezoutianError> {
     Ok(lines)
 }
 
-fn parse_lines(lines: &[Line], vars: &[String]) -> Result<Vec<MultiPoly<BigRational>>, BezoutianError> {
+fn parse_lines(
+    lines: &[Line],
+    vars: &[String],
+) -> Result<Vec<MultiPoly<BigRational>>, BezoutianError> {
     let mut polys = Vec::new();
     for (line, end_col, toks) in lines {
         let mut p = Parser {
@@ -356,7 +377,9 @@ mod tests {
             p[1].eval(&[q(0, 1), q(0, 1), q(2, 1), q(1, 1)]).unwrap(),
             q(-1, 1)
         );
-        for bad in ["x**2", "x^y", "(x", "x / y", "2..3", "x $ 1", "x^100", "", "x 1"] {
+        for bad in [
+            "x**2", "x^y", "(x", "x / y", "2..3", "x $ 1", "x^100", "", "x 1",
+        ] {
             assert!(parse_system(bad).is_err(), "{bad}");
         }
         match parse_system("x\ny + (").unwrap_err() {
@@ -368,11 +391,17 @@ mod tests {
         }
         assert!(matches!(
             parse_system_with(&["x", "x"], "x"),
-            Err(BezoutianError::Parse { kind: ParseErrorKind::BadVariableName(_), .. })
+            Err(BezoutianError::Parse {
+                kind: ParseErrorKind::BadVariableName(_),
+                ..
+            })
         ));
         assert!(matches!(
             parse_system_with(&["1x"], "x"),
-            Err(BezoutianError::Parse { kind: ParseErrorKind::BadVariableName(_), .. })
+            Err(BezoutianError::Parse {
+                kind: ParseErrorKind::BadVariableName(_),
+                ..
+            })
         ));
         // declared order, an unused variable still counts
         let p = parse_system_with(&["b", "a", "c"], "a - 2*b").unwrap();

@@ -360,13 +360,23 @@ fn kernel_vector(pencil: Normed<'_>, al: Complex64, be: Complex64) -> Option<Vec
     let Normed { a, b, na, nb } = pencil;
     let n = a.nrows();
     let m = Mat::<Complex64>::from_fn(n, n, |i, j| be * a[(i, j)] - al * b[(i, j)]);
-    let floor = f64::EPSILON * (be.norm() * na + al.norm() * nb).max(f64::MIN_POSITIVE);
-    let lu = Lu::new((0..n * n).map(|t| m[(t / n, t % n)]).collect(), n, floor);
     let mut x: Vec<Complex64> = (0..n)
         .map(|i| Complex64::new(1.0 + 0.37 * i as f64, 0.21 * (i % 5) as f64))
         .collect();
+    let mn = frob(m.as_ref());
+    if mn == 0.0 {
+        // βA − αB vanishes (e.g. B = 0 and β = 0): every vector is a kernel vector
+        return Some(x);
+    }
+    let _ = (na, nb);
+    let lu = Lu::new(
+        (0..n * n).map(|t| m[(t / n, t % n)]).collect(),
+        n,
+        f64::EPSILON * mn,
+    );
     for _ in 0..2 {
-        x = lu.solve(&x)?;
+        let Some(y) = lu.solve(&x) else { break };
+        x = y;
         let xn = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         if !(xn > 0.0 && xn.is_finite()) {
             break;
@@ -675,7 +685,12 @@ impl MatrixPolynomial {
     fn companion(&self) -> (Mat<Complex64>, Mat<Complex64>) {
         let (r, d) = (self.r, self.m.len() - 1);
         let size = r * d;
-        let scale = self.norms.iter().copied().fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let scale = self
+            .norms
+            .iter()
+            .copied()
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE);
         let mut a = Mat::<Complex64>::zeros(size, size);
         let mut b = Mat::<Complex64>::zeros(size, size);
         for blk in 0..d - 1 {

@@ -34,7 +34,12 @@ fn to_integers(coeffs: &[f64]) -> Vec<BigInt> {
             (sign * m, e)
         })
         .collect();
-    let emin = parts.iter().filter(|p| p.0 != 0).map(|p| p.1).min().unwrap_or(0);
+    let emin = parts
+        .iter()
+        .filter(|p| p.0 != 0)
+        .map(|p| p.1)
+        .min()
+        .unwrap_or(0);
     parts
         .into_iter()
         .map(|(m, e)| BigInt::from(m) << ((e - emin) as usize))
@@ -42,7 +47,11 @@ fn to_integers(coeffs: &[f64]) -> Vec<BigInt> {
 }
 
 fn variations(c: &[BigInt]) -> usize {
-    let signs: Vec<bool> = c.iter().filter(|x| !x.is_zero()).map(|x| x.is_positive()).collect();
+    let signs: Vec<bool> = c
+        .iter()
+        .filter(|x| !x.is_zero())
+        .map(|x| x.is_positive())
+        .collect();
     signs.windows(2).filter(|w| w[0] != w[1]).count()
 }
 
@@ -68,10 +77,7 @@ fn descartes_01(p: &[BigInt]) -> usize {
 /// `2^d p(x / 2)`: the left half of `(0, 1)` mapped onto `(0, 1)`.
 fn halve(p: &[BigInt]) -> Vec<BigInt> {
     let d = p.len() - 1;
-    p.iter()
-        .enumerate()
-        .map(|(i, c)| c << (d - i))
-        .collect()
+    p.iter().enumerate().map(|(i, c)| c << (d - i)).collect()
 }
 
 /// Sign of `p(m / 2^k)` times `2^{k d}`, exactly.
@@ -80,7 +86,7 @@ fn sign_at(p: &[BigInt], m: &BigInt, k: usize) -> i32 {
     let mut v = BigInt::zero();
     let mut mp = BigInt::from(1);
     for (i, c) in p.iter().enumerate() {
-        v += c * &mp << (k * (d - i));
+        v += (c * &mp) << (k * (d - i));
         mp *= m;
     }
     match v.sign() {
@@ -90,10 +96,18 @@ fn sign_at(p: &[BigInt], m: &BigInt, k: usize) -> i32 {
     }
 }
 
-/// Isolating intervals of the roots of `p` in `(0, 1)`, as dyadic `(num, den_exp)` pairs
-/// `(lo, hi) = (a / 2^k, (a + 1) / 2^k)`, each with a flag "exact root at lo".
-fn isolate_01(p: Vec<BigInt>, out: &mut Vec<(BigInt, usize, bool)>) {
-    // stack of (polynomial for the piece, a, k): the piece is (a/2^k, (a+1)/2^k)
+/// One piece of `(0, 1)` holding exactly one root (or a cluster, or an exact root at its
+/// left end): `(a / 2^k, (a + 1) / 2^k)` and the polynomial whose roots in `(0, 1)` are those
+/// of the piece.
+struct Piece {
+    poly: Vec<BigInt>,
+    a: BigInt,
+    k: usize,
+    exact: bool,
+}
+
+/// Isolating pieces of the roots of `p` in `(0, 1)` (Collins–Akritas bisection).
+fn isolate_01(p: Vec<BigInt>, out: &mut Vec<Piece>) {
     let mut stack = vec![(p, BigInt::zero(), 0usize)];
     while let Some((q, a, k)) = stack.pop() {
         let v = descartes_01(&q);
@@ -101,17 +115,25 @@ fn isolate_01(p: Vec<BigInt>, out: &mut Vec<(BigInt, usize, bool)>) {
             continue;
         }
         if v == 1 || k >= 80 {
-            out.push((a, k, false));
+            out.push(Piece {
+                poly: q,
+                a,
+                k,
+                exact: false,
+            });
             continue;
         }
         let left = halve(&q);
         let right = shift_one(&left);
         let mid: BigInt = BigInt::from(2) * &a + 1u32;
-        if right[0].is_zero() {
-            // a root exactly at the midpoint: record it and deflate it from the right piece
-            out.push((mid.clone(), k + 1, true));
-        }
         let right = if right[0].is_zero() {
+            // a root exactly at the midpoint: recorded, and deflated from the right piece
+            out.push(Piece {
+                poly: Vec::new(),
+                a: mid.clone(),
+                k: k + 1,
+                exact: true,
+            });
             right[1..].to_vec()
         } else {
             right
@@ -121,6 +143,18 @@ fn isolate_01(p: Vec<BigInt>, out: &mut Vec<(BigInt, usize, bool)>) {
             stack.push((right, mid, k + 1));
         }
     }
+}
+
+/// `p / (x - 1)` for `p(1) = 0` (synthetic division, exact over the integers).
+fn deflate_one(p: &[BigInt]) -> Vec<BigInt> {
+    let d = p.len() - 1;
+    let mut q = vec![BigInt::zero(); d];
+    let mut acc = BigInt::zero();
+    for i in (1..=d).rev() {
+        acc += &p[i];
+        q[i - 1] = acc.clone();
+    }
+    q
 }
 
 /// The distinct real roots of the polynomial with these ascending coefficients (non-zero
@@ -157,11 +191,16 @@ pub(crate) fn real_roots(coeffs: &[f64], max_degree: usize) -> Option<Vec<f64>> 
                 if sign < 0 && i % 2 == 1 { -v } else { v }
             })
             .collect();
-        let mut iv = Vec::new();
-        isolate_01(q.clone(), &mut iv);
-        for (a, k, exact) in iv {
-            let x = if exact { ratio(&a, k) } else { refine(&q, a, k) };
-            roots.push(f64::from(sign) * x * 2f64.powi(bexp as i32));
+        let mut pieces = Vec::new();
+        isolate_01(q, &mut pieces);
+        for piece in pieces {
+            let (num, e) = if piece.exact {
+                (piece.a, piece.k)
+            } else {
+                let (m, j) = refine(piece.poly);
+                ((piece.a << j) + m, piece.k + j)
+            };
+            roots.push(f64::from(sign) * ratio(&num, e) * 2f64.powi(bexp as i32));
         }
     }
     roots.sort_by(f64::total_cmp);
@@ -176,28 +215,31 @@ fn ratio(a: &BigInt, k: usize) -> f64 {
     top * 2f64.powi(shift as i32 - k as i32)
 }
 
-/// The root of `q` in `(a / 2^k, (a + 1) / 2^k)` to `f64` precision by exact bisection (the
-/// midpoint of a piece without sign change: a multiple root).
-fn refine(q: &[BigInt], a: BigInt, k: usize) -> f64 {
-    let (mut lo, mut hi, mut k) = (a.clone() * 2, a * 2 + 2, k + 1);
-    let s_lo = sign_at(q, &lo, k);
-    let s_hi = sign_at(q, &hi, k);
-    if s_lo == 0 {
-        return ratio(&lo, k);
+/// The root of `q` in `(0, 1)` as `m / 2^j`, by bisection on the exact sign of `q` at dyadic
+/// points (roots at the ends, which belong to the neighbouring pieces, deflated first); the
+/// midpoint when `q` keeps its sign (a multiple root).
+fn refine(mut q: Vec<BigInt>) -> (BigInt, usize) {
+    while q.len() > 1 && q[0].is_zero() {
+        q.remove(0);
     }
-    if s_hi == 0 {
-        return ratio(&hi, k);
+    while q.len() > 1 && q.iter().fold(BigInt::zero(), |s, c| s + c).is_zero() {
+        q = deflate_one(&q);
     }
-    if s_lo == s_hi {
-        return ratio(&(&lo + &hi), k + 1);
+    let (mut lo, mut hi, mut j) = (BigInt::zero(), BigInt::from(1), 0usize);
+    let s_lo = sign_at(&q, &lo, j);
+    let s_hi = sign_at(&q, &hi, j);
+    if s_lo == s_hi || s_lo == 0 || s_hi == 0 {
+        return (BigInt::from(1), 1);
     }
-    for _ in 0..80 {
+    // 70 halvings of the isolating piece: below an ulp of the root whatever its magnitude
+    // within the piece (the piece already resolves the root from the others)
+    for _ in 0..70 {
         let mid = &lo + &hi;
         let (l2, h2) = (lo * 2, hi * 2);
-        k += 1;
-        let sm = sign_at(q, &mid, k);
+        j += 1;
+        let sm = sign_at(&q, &mid, j);
         if sm == 0 {
-            return ratio(&mid, k);
+            return (mid, j);
         }
         if sm == s_lo {
             lo = mid;
@@ -206,11 +248,8 @@ fn refine(q: &[BigInt], a: BigInt, k: usize) -> f64 {
             lo = l2;
             hi = mid;
         }
-        if ratio(&lo, k) == ratio(&hi, k) {
-            break;
-        }
     }
-    ratio(&(&lo + &hi), k + 1)
+    (&lo + &hi, j + 1)
 }
 
 #[cfg(test)]
@@ -239,7 +278,10 @@ mod tests {
         }
         let r = real_roots(&d, 50).unwrap();
         assert_eq!(r.len(), 2, "{r:?}");
-        assert!((r[0] + 2.0).abs() < 1e-15 && (r[1] - 1.0).abs() < 1e-6, "{r:?}");
+        assert!(
+            (r[0] + 2.0).abs() < 1e-15 && (r[1] - 1.0).abs() < 1e-6,
+            "{r:?}"
+        );
         let w = from_roots(&(1..=20).map(f64::from).collect::<Vec<_>>());
         let r = real_roots(&w, 50).unwrap();
         assert_eq!(r.len(), 20);
@@ -249,5 +291,9 @@ mod tests {
         assert!(real_roots(&[1.0, 0.0, 1.0], 50).unwrap().is_empty());
         let r = real_roots(&from_roots(&[0.5, -3.25, 1e-3]), 50).unwrap();
         assert_eq!(r, vec![-3.25, 1e-3, 0.5]);
+        // exact integer roots that fall on bisection points: each once
+        let w = from_roots(&(1..=18).map(f64::from).collect::<Vec<_>>());
+        let r = real_roots(&w, 50).unwrap();
+        assert_eq!(r, (1..=18).map(f64::from).collect::<Vec<_>>());
     }
 }

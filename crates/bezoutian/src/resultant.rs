@@ -150,7 +150,8 @@ pub fn resultant<T: PolyDet>(
     let gc = g.as_univariate_in(var)?;
     let (m, n) = (fc.len() - 1, gc.len() - 1);
     // degree bounds of the resultant in the other variables, and the Kronecker weights
-    let deg = |c: &[MultiPoly<T>], v: usize| c.iter().filter_map(|p| p.degree_in(v)).max().unwrap_or(0);
+    let deg =
+        |c: &[MultiPoly<T>], v: usize| c.iter().filter_map(|p| p.degree_in(v)).max().unwrap_or(0);
     let mut weights = vec![0u64; nvars];
     let mut radix = vec![0u64; nvars];
     let mut w: u64 = 1;
@@ -170,7 +171,11 @@ pub fn resultant<T: PolyDet>(
     let kron = |p: &MultiPoly<T>| -> UniPoly<T> {
         let mut c: Vec<T> = Vec::new();
         for (e, a) in p.terms() {
-            let k: u64 = e.iter().zip(&weights).map(|(&x, &wv)| u64::from(x) * wv).sum();
+            let k: u64 = e
+                .iter()
+                .zip(&weights)
+                .map(|(&x, &wv)| u64::from(x) * wv)
+                .sum();
             let k = k as usize;
             if c.len() <= k {
                 c.resize(k + 1, T::zero());
@@ -228,18 +233,43 @@ mod tests {
         // f = x y z - 1, g = x + y + z - 3 eliminating z: x y (3 - x - y) - 1
         let t = |e: [u32; 3], c: i64| (e.to_vec(), q(c));
         let f = MultiPoly::from_terms(3, vec![t([1, 1, 1], 1), t([0, 0, 0], -1)]).unwrap();
-        let g = MultiPoly::from_terms(3, vec![t([1, 0, 0], 1), t([0, 1, 0], 1), t([0, 0, 1], 1), t([0, 0, 0], -3)]).unwrap();
+        let g = MultiPoly::from_terms(
+            3,
+            vec![
+                t([1, 0, 0], 1),
+                t([0, 1, 0], 1),
+                t([0, 0, 1], 1),
+                t([0, 0, 0], -3),
+            ],
+        )
+        .unwrap();
         let r = resultant(&f, &g, 2).unwrap();
         let want = MultiPoly::from_terms(
             3,
-            vec![t([1, 1, 0], 3), t([2, 1, 0], -1), t([1, 2, 0], -1), t([0, 0, 0], -1)],
+            vec![
+                t([1, 1, 0], 3),
+                t([2, 1, 0], -1),
+                t([1, 2, 0], -1),
+                t([0, 0, 0], -1),
+            ],
         )
         .unwrap();
         assert!(r == want || r == -want.clone(), "{r}");
-        let rf = resultant(&f.map(|c| crate::Coeff::to_c64(c).re), &g.map(|c| crate::Coeff::to_c64(c).re), 2).unwrap();
+        let rf = resultant(
+            &f.map(|c| crate::Coeff::to_c64(c).re),
+            &g.map(|c| crate::Coeff::to_c64(c).re),
+            2,
+        )
+        .unwrap();
         for (e, c) in want.terms() {
-            let got = rf.terms().find(|(f, _)| *f == e).map_or(0.0, |(_, v)| v.abs());
-            assert!((got - crate::Coeff::to_c64(c).re.abs()).abs() < 1e-12, "{rf}");
+            let got = rf
+                .terms()
+                .find(|(f, _)| *f == e)
+                .map_or(0.0, |(_, v)| v.abs());
+            assert!(
+                (got - crate::Coeff::to_c64(c).re.abs()).abs() < 1e-12,
+                "{rf}"
+            );
         }
         // conventions
         let c = MultiPoly::constant(3, q(2));

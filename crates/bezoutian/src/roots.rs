@@ -565,12 +565,17 @@ const MAX_STURM_DEGREE: usize = 200;
 
 /// For a real polynomial whose inclusion discs left some simple root undecided (overlapping
 /// discs: an ill-conditioned or a very close root), the distinct real roots are counted and
-/// isolated exactly ([`crate::real_roots`]). Those not already accounted for by a root the
-/// discs certified real, or by a multiple real root, replace the nearest undecided simple
-/// roots, real or not (a pair of rounding-split conjugates becomes the two real roots it hid;
-/// an inaccurate real approximation becomes the nearest `f64` to its root).
+/// isolated exactly ([`crate::real_roots`]) and matched to the approximations: the real
+/// roots the discs certified (and the multiple real roots) and the undecided simple roots,
+/// the closest pair first, each exact root and each approximation used once. An undecided
+/// root matched to an exact real root becomes that root (a pair of rounding-split conjugates
+/// becomes the two real roots it hid; an inaccurate real approximation becomes the nearest
+/// `f64` to its root). Closest-first, not exact-root order: the approximations of an
+/// ill-conditioned polynomial (Wilkinson's) can be off by more than a fixed tolerance, and a
+/// certified root must keep its own exact root rather than push the others along.
 fn repair_real(q: &[Complex64], roots: &mut [Root]) {
-    let undecided = |r: &Root| r.multiplicity == 1 && r.real_tolerance.is_finite() && r.real_tolerance > 0.0;
+    let undecided =
+        |r: &Root| r.multiplicity == 1 && r.real_tolerance.is_finite() && r.real_tolerance > 0.0;
     if !roots.iter().any(undecided) {
         return;
     }
@@ -578,22 +583,30 @@ fn repair_real(q: &[Complex64], roots: &mut [Root]) {
     let Some(exact) = crate::real_roots::real_roots(&re, MAX_STURM_DEGREE) else {
         return;
     };
-    let mut claimed: Vec<bool> = roots.iter().map(|r| !undecided(r)).collect();
-    let explained = |x: f64| {
-        roots.iter().any(|r| {
-            r.is_real
-                && !undecided(r)
-                && (r.value.re - x).abs() <= r.real_tolerance.max(1e-6 * x.abs().max(1.0))
+    let candidates: Vec<usize> = (0..roots.len())
+        .filter(|&i| undecided(&roots[i]) || roots[i].is_real)
+        .collect();
+    let mut pairs: Vec<(f64, usize, usize)> = exact
+        .iter()
+        .enumerate()
+        .flat_map(|(e, &x)| {
+            let roots = &*roots;
+            candidates
+                .iter()
+                .map(move |&i| ((roots[i].value - x).norm(), e, i))
         })
-    };
-    let missing: Vec<f64> = exact.into_iter().filter(|&x| !explained(x)).collect();
-    for x in missing {
-        let best = (0..roots.len())
-            .filter(|&i| !claimed[i])
-            .min_by(|&a, &b| (roots[a].value - x).norm().total_cmp(&(roots[b].value - x).norm()));
-        if let Some(i) = best {
-            claimed[i] = true;
-            let v = Complex64::new(x, 0.0);
+        .collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut used_exact = vec![false; exact.len()];
+    let mut used_root = vec![false; roots.len()];
+    for (_, e, i) in pairs {
+        if used_exact[e] || used_root[i] {
+            continue;
+        }
+        used_exact[e] = true;
+        used_root[i] = true;
+        if undecided(&roots[i]) {
+            let v = Complex64::new(exact[e], 0.0);
             roots[i] = Root {
                 value: v,
                 multiplicity: 1,
@@ -648,7 +661,13 @@ fn certified_radius(q: &[Complex64], z: Complex64) -> Option<f64> {
     let qs: Vec<Complex64> = q
         .iter()
         .zip(&logs)
-        .map(|(c, l)| if c.norm() == 0.0 { Complex64::new(0.0, 0.0) } else { c / c.norm() * (l - top).exp() })
+        .map(|(c, l)| {
+            if c.norm() == 0.0 {
+                Complex64::new(0.0, 0.0)
+            } else {
+                c / c.norm() * (l - top).exp()
+            }
+        })
         .collect();
     let w = z / lam;
     // Taylor coefficients at w by repeated synthetic division
@@ -724,7 +743,8 @@ fn cluster(q: &[Complex64], z: &[Complex64], opts: &RootOptions) -> Vec<Root> {
             }
         }
         let Some((_, a, b)) = best else { break };
-        if groups[a].len() == 1 && groups[b].len() == 1 && simple_apart(groups[a][0], groups[b][0]) {
+        if groups[a].len() == 1 && groups[b].len() == 1 && simple_apart(groups[a][0], groups[b][0])
+        {
             // two certified simple roots with disjoint balls: distinct, however close
             rejected.push((means[a], means[b]));
             continue;

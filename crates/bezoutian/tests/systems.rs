@@ -1,7 +1,7 @@
 //! Square systems: planted roots (property tests), no isolated solutions, exact vs numeric.
 use bezoutian::{
-    BezoutianError, MultiPoly, SolveOptions, Solutions, UniPoly, cayley_bezout_matrix, dixon_resultant_exact,
-    dixon_resultant_numeric, rational_from_f64, solve_system,
+    BezoutianError, MultiPoly, Solutions, SolveOptions, UniPoly, cayley_bezout_matrix,
+    dixon_resultant_exact, dixon_resultant_numeric, rational_from_f64, solve_system,
 };
 use num_complex::Complex64;
 use num_rational::BigRational;
@@ -51,7 +51,10 @@ fn check_roots(found: &[bezoutian::SystemRoot], want: &[(Vec<Complex64>, usize)]
             assert_eq!(r.is_real, real, "{r:?}");
             assert!(r.multiplicity == *m || r.error_bound.is_some(), "{r:?}");
             for (a, b) in r.coords.iter().zip(w) {
-                assert!((a - b).norm() <= if *m == 1 { 1e-9 } else { 1e-7 } * scale, "{r:?}");
+                assert!(
+                    (a - b).norm() <= if *m == 1 { 1e-9 } else { 1e-7 } * scale,
+                    "{r:?}"
+                );
             }
         }
     }
@@ -126,7 +129,11 @@ fn positive_dimensional_components_are_an_outcome_with_the_isolated_points() {
     for random in [true, false] {
         let opts = SolveOptions::default().with_random_linear_form(random);
         let r = solve_system(&[xy.clone(), xy1.clone()], &opts).unwrap();
-        assert_eq!(r, Solutions::PositiveDimensional { isolated: vec![] }, "{r:?}");
+        assert_eq!(
+            r,
+            Solutions::PositiveDimensional { isolated: vec![] },
+            "{r:?}"
+        );
     }
     // two polynomials sharing a curve: (x + y - 1)(x - 2), (x + y - 1)(y + 3)
     let l = MultiPoly::from_terms(
@@ -167,7 +174,9 @@ fn three_quadrics_at_the_bezout_bound() {
     let g1 = &f1 + &f2.scale(&0.5);
     let g2 = &f2 - &f3.scale(&0.25);
     let g3 = &(&f3 + &f1.scale(&2.0)) + &f2;
-    let roots = solve_system(&[g1, g2, g3], &SolveOptions::default()).unwrap().into_roots();
+    let roots = solve_system(&[g1, g2, g3], &SolveOptions::default())
+        .unwrap()
+        .into_roots();
     let mut want = vec![];
     for x in [1.0, 2.0] {
         for y in [1.0, -1.0] {

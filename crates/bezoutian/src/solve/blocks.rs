@@ -146,12 +146,35 @@ mod tests {
     #[test]
     fn triangular_structure_is_found_in_solving_order() {
         // f0(x0, x1), f1(x0, x1), f2(x0, x2), f3(x2, x3): blocks {0,1}, {2}, {3}
-        let s = [p(4, &[0, 1]), p(4, &[0, 1, 1]), p(4, &[0, 2]), p(4, &[2, 3])];
+        let s = [
+            p(4, &[0, 1]),
+            p(4, &[0, 1, 1]),
+            p(4, &[0, 2]),
+            p(4, &[2, 3]),
+        ];
         let b = blocks(&s).unwrap();
         assert_eq!(b.len(), 3);
-        assert_eq!(b[0], Block { eqs: vec![0, 1], vars: vec![0, 1] });
-        assert_eq!(b[1], Block { eqs: vec![2], vars: vec![2] });
-        assert_eq!(b[2], Block { eqs: vec![3], vars: vec![3] });
+        assert_eq!(
+            b[0],
+            Block {
+                eqs: vec![0, 1],
+                vars: vec![0, 1]
+            }
+        );
+        assert_eq!(
+            b[1],
+            Block {
+                eqs: vec![2],
+                vars: vec![2]
+            }
+        );
+        assert_eq!(
+            b[2],
+            Block {
+                eqs: vec![3],
+                vars: vec![3]
+            }
+        );
         // a dense system is one block
         let d = [p(2, &[0, 1]), p(2, &[0, 0, 1])];
         assert_eq!(blocks(&d).unwrap().len(), 1);

@@ -75,8 +75,9 @@ pub(crate) fn alpha_test(sys: &System, x: &[Complex64]) -> Option<Alpha> {
         let s: f64 = terms
             .iter()
             .map(|(_, t)| {
-                lu.solve(t)
-                    .map_or(f64::INFINITY, |v| v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt())
+                lu.solve(t).map_or(f64::INFINITY, |v| {
+                    v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
+                })
             })
             .sum();
         if s > 0.0 {
@@ -181,7 +182,9 @@ mod tests {
     fn sys(n: usize, ps: &[&[(&[u32], f64)]]) -> System {
         let polys: Vec<MultiPoly<f64>> = ps
             .iter()
-            .map(|t| MultiPoly::from_terms(n, t.iter().map(|(e, c)| (e.to_vec(), *c)).collect()).unwrap())
+            .map(|t| {
+                MultiPoly::from_terms(n, t.iter().map(|(e, c)| (e.to_vec(), *c)).collect()).unwrap()
+            })
             .collect();
         System::new(&polys)
     }
@@ -191,28 +194,68 @@ mod tests {
     #[test]
     fn alpha_certifies_close_simple_roots_and_not_a_double_one() {
         // (x - 1)(x - 1 - 1e-5) = x^2 - (2 + 1e-5) x + (1 + 1e-5), y - x
-        let s = sys(2, &[&[(&[2, 0], 1.0), (&[1, 0], -(2.0 + 1e-5)), (&[0, 0], 1.0 + 1e-5)], &[(&[0, 1], 1.0), (&[1, 0], -1.0)]]);
+        let s = sys(
+            2,
+            &[
+                &[
+                    (&[2, 0], 1.0),
+                    (&[1, 0], -(2.0 + 1e-5)),
+                    (&[0, 0], 1.0 + 1e-5),
+                ],
+                &[(&[0, 1], 1.0), (&[1, 0], -1.0)],
+            ],
+        );
         let a = alpha_test(&s, &c(&[1.0, 1.0])).unwrap();
         assert!(a.certified() && a.radius() < 1e-8, "{a:?}");
         let b = alpha_test(&s, &c(&[1.0 + 1e-5, 1.0 + 1e-5])).unwrap();
         assert!(b.certified() && (1e-5 > a.radius() + b.radius()));
         // a double root: (x - 1)^2, y - x, read 1e-8 off
-        let d = sys(2, &[&[(&[2, 0], 1.0), (&[1, 0], -2.0), (&[0, 0], 1.0)], &[(&[0, 1], 1.0), (&[1, 0], -1.0)]]);
+        let d = sys(
+            2,
+            &[
+                &[(&[2, 0], 1.0), (&[1, 0], -2.0), (&[0, 0], 1.0)],
+                &[(&[0, 1], 1.0), (&[1, 0], -1.0)],
+            ],
+        );
         let a = alpha_test(&d, &c(&[1.0 + 1e-8, 1.0 + 1e-8])).unwrap();
         assert!(!a.certified(), "{a:?}");
     }
     #[test]
     fn dual_space_multiplicities() {
         // x^2 = 0, y^2 = 0 mixed: the origin 4-fold
-        let s = sys(2, &[&[(&[2, 0], 1.0), (&[1, 1], 1.0)], &[(&[0, 2], 1.0), (&[1, 1], -2.0)]]);
-        assert_eq!(local_structure(&s, &c(&[0.0, 0.0]), 5, 1e-8), Local::Isolated(4));
+        let s = sys(
+            2,
+            &[
+                &[(&[2, 0], 1.0), (&[1, 1], 1.0)],
+                &[(&[0, 2], 1.0), (&[1, 1], -2.0)],
+            ],
+        );
+        assert_eq!(
+            local_structure(&s, &c(&[0.0, 0.0]), 5, 1e-8),
+            Local::Isolated(4)
+        );
         // a simple root
         let t = sys(2, &[&[(&[1, 0], 1.0), (&[0, 0], -1.0)], &[(&[0, 1], 1.0)]]);
-        assert_eq!(local_structure(&t, &c(&[1.0, 0.0]), 3, 1e-8), Local::Isolated(1));
+        assert_eq!(
+            local_structure(&t, &c(&[1.0, 0.0]), 3, 1e-8),
+            Local::Isolated(1)
+        );
         // x (x - 1), x (y - 2) at (0, 5): on the line x = 0
-        let l = sys(2, &[&[(&[2, 0], 1.0), (&[1, 0], -1.0)], &[(&[1, 1], 1.0), (&[1, 0], -2.0)]]);
-        assert_eq!(local_structure(&l, &c(&[0.0, 5.0]), 3, 1e-8), Local::NotIsolated);
-        assert_eq!(local_structure(&l, &c(&[1.0, 2.0]), 3, 1e-8), Local::Isolated(1));
+        let l = sys(
+            2,
+            &[
+                &[(&[2, 0], 1.0), (&[1, 0], -1.0)],
+                &[(&[1, 1], 1.0), (&[1, 0], -2.0)],
+            ],
+        );
+        assert_eq!(
+            local_structure(&l, &c(&[0.0, 5.0]), 3, 1e-8),
+            Local::NotIsolated
+        );
+        assert_eq!(
+            local_structure(&l, &c(&[1.0, 2.0]), 3, 1e-8),
+            Local::Isolated(1)
+        );
         assert_eq!(monomials_upto(2, 2).len(), 6);
         assert_eq!(monomials_upto(3, 3).len(), 20);
     }

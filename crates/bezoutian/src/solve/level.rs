@@ -109,7 +109,11 @@ pub(crate) enum LevelFailure {
     /// The Dixon matrix is zero.
     Zero { rows: usize, cols: usize },
     /// The Kapur–Saxena–Yang condition fails.
-    Ksy { rank: usize, rows: usize, cols: usize },
+    Ksy {
+        rank: usize,
+        rows: usize,
+        cols: usize,
+    },
     /// Any other error (budget, eigensolver, input): final.
     Error(BezoutianError),
 }
@@ -134,14 +138,10 @@ impl LevelFailure {
     }
 }
 
-/// The points of a level, and whether its pencil had any finite eigenvalue at all.
+/// The points of a level (none: its pencil had no finite eigenvalue).
 #[derive(Debug)]
 pub(crate) struct LevelPoints {
     pub(crate) points: Vec<Point>,
-    /// Size of the pencil (0 for a univariate level).
-    pub(crate) pencil_size: usize,
-    /// Finite eigenvalues (or univariate roots) the points came from.
-    pub(crate) finite: usize,
 }
 
 /// Rows and columns of a maximal-rank square submatrix, and the KSY verdict.
@@ -221,7 +221,12 @@ fn pivoted_columns(vecs: &[Vec<Complex64>], forced: &[usize], tol: f64) -> Vec<u
 /// KSY holds when the constant row is independent of the other selected rows, or the constant
 /// column of the other selected columns (either makes every maximal minor vanish at the roots:
 /// the monomial vector of a root has a 1 where the generic kernel vectors have a 0).
-fn select(n: &Mat<Complex64>, row_monos: &[Vec<u32>], col_monos: &[Vec<u32>], tol: f64) -> Selection {
+fn select(
+    n: &Mat<Complex64>,
+    row_monos: &[Vec<u32>],
+    col_monos: &[Vec<u32>],
+    tol: f64,
+) -> Selection {
     let (m, c) = (n.nrows(), n.ncols());
     let mut row_scale = vec![1.0; m];
     for (i, s) in row_scale.iter_mut().enumerate() {
@@ -356,11 +361,7 @@ pub(crate) fn solve_level<T: Scalar>(
     let core = u_resultant_dixon(g, &c, ctx.opts)?;
     let Some(pencil) = maximal_pencil(&core, ctx)? else {
         // no finite eigenvalue: the projection operator is a non-zero constant in u
-        return Ok(LevelPoints {
-            points: Vec::new(),
-            pencil_size: 0,
-            finite: 0,
-        });
+        return Ok(LevelPoints { points: Vec::new() });
     };
     let sys = System::new(g);
     let cc: Vec<Complex64> = c.iter().map(|z| z.to_c64()).collect();
@@ -404,26 +405,20 @@ pub(crate) fn solve_level<T: Scalar>(
     if depth == 0 {
         ctx.stats.spurious += spurious;
     }
-    Ok(LevelPoints {
-        points,
-        pencil_size: pencil.sel.cols.len(),
-        finite,
-    })
+    Ok(LevelPoints { points })
 }
 
 /// One equation in one unknown: its roots with multiplicities.
-fn univariate_level<T: Scalar>(p: &MultiPoly<T>, ctx: &Ctx<'_>) -> Result<LevelPoints, LevelFailure> {
+fn univariate_level<T: Scalar>(
+    p: &MultiPoly<T>,
+    ctx: &Ctx<'_>,
+) -> Result<LevelPoints, LevelFailure> {
     let p = p.to_univariate(0)?;
     if p.degree().unwrap_or(0) == 0 {
-        return Ok(LevelPoints {
-            points: Vec::new(),
-            pencil_size: 0,
-            finite: 0,
-        });
+        return Ok(LevelPoints { points: Vec::new() });
     }
     let c: Vec<Complex64> = p.coeffs().iter().map(|z| z.to_c64()).collect();
     let r = complex_roots(&c, &ctx.opts.roots)?;
-    let finite = r.iter().map(|r| r.multiplicity).sum();
     Ok(LevelPoints {
         points: r
             .into_iter()
@@ -433,8 +428,6 @@ fn univariate_level<T: Scalar>(p: &MultiPoly<T>, ctx: &Ctx<'_>) -> Result<LevelP
                 members: vec![vec![r.value]; r.multiplicity],
             })
             .collect(),
-        pencil_size: 0,
-        finite,
     })
 }
 
@@ -462,7 +455,7 @@ fn u_resultant_dixon<T: Scalar>(
         .map(|j| {
             let mut e = vec![0; k + 1];
             e[j] = 1;
-            (e, c[j].clone())
+            (e, c[j])
         })
         .collect();
     let mut eu = vec![0; k + 1];
@@ -505,13 +498,22 @@ fn maximal_pencil<T: Scalar>(
     }
     let us = 1.0 + 0.5 * ctx.rng.next();
     let sample = Mat::<Complex64>::from_fn(m, nc, |i, j| d0[(i, j)] + d1[(i, j)] * us);
-    let sel = select(&sample, &core.row_monomials, &core.col_monomials, opts.rank_tol);
+    let sel = select(
+        &sample,
+        &core.row_monomials,
+        &core.col_monomials,
+        opts.rank_tol,
+    );
     let r = sel.cols.len();
     if r == 0 {
         return Err(LevelFailure::Zero { rows: m, cols: nc });
     }
     if !sel.ksy || sel.rows.len() != r {
-        return Err(LevelFailure::Ksy { rank: r, rows: m, cols: nc });
+        return Err(LevelFailure::Ksy {
+            rank: r,
+            rows: m,
+            cols: nc,
+        });
     }
     if r > opts.budget.max_pencil_size {
         return Err(BezoutianError::WorkBudgetExceeded {
@@ -561,9 +563,7 @@ fn read_candidates<T: Coeff>(
     let read = readings(&core.col_monomials, &sel.cols, k);
     let mut out = Vec::new();
     for p in &pencil.eig.pairs {
-        let u = p
-            .value()
-            .filter(|u| u.re.is_finite() && u.im.is_finite());
+        let u = p.value().filter(|u| u.re.is_finite() && u.im.is_finite());
         let v: Vec<Complex64> = p
             .vector
             .iter()
@@ -694,13 +694,16 @@ fn resolve_clusters(
         let mut rest = Vec::new();
         for &i in &grp {
             match &cands[i].point {
-                Some(p) if cands[i].residual <= opts.accept_tol => out.push(Point::simple(p.clone())),
+                Some(p) if cands[i].residual <= opts.accept_tol => {
+                    out.push(Point::simple(p.clone()))
+                }
                 _ if cands[i].near_infinite || cands[i].u.is_none() => {}
                 _ => rest.push(i),
             }
         }
         if !rest.is_empty() {
-            let u_mean = rest.iter().filter_map(|&i| cands[i].u).sum::<Complex64>() / rest.len() as f64;
+            let u_mean =
+                rest.iter().filter_map(|&i| cands[i].u).sum::<Complex64>() / rest.len() as f64;
             unresolved.push((u_mean, rest.len()));
         }
     }
@@ -758,6 +761,9 @@ impl SpuriousTest {
     }
 }
 
+/// Equations restricted to a hyperplane, and the coordinate eliminated.
+type Restricted = (Vec<MultiPoly<Complex64>>, usize);
+
 /// `g` restricted to the hyperplane `c·x = -u0`: the coordinate with the largest `|c_s|` is
 /// eliminated, leaving the equations in the other `k - 1` (`None` when every equation vanishes
 /// there). Returns the equations, normalised, and the eliminated coordinate.
@@ -765,7 +771,7 @@ fn restrict_to_hyperplane(
     g: &[MultiPoly<Complex64>],
     c: &[Complex64],
     u0: Complex64,
-) -> Result<Option<(Vec<MultiPoly<Complex64>>, usize)>, BezoutianError> {
+) -> Result<Option<Restricted>, BezoutianError> {
     let k = g.len();
     let s = (0..k)
         .max_by(|&a, &b| c[a].norm().total_cmp(&c[b].norm()))
@@ -949,7 +955,9 @@ pub(crate) fn solve_square<T: Scalar>(
             Ok(mut lp) => {
                 if let Some(q) = &q {
                     let map = |u: &Vec<Complex64>| -> Vec<Complex64> {
-                        (0..n).map(|i| (0..n).map(|j| u[j] * q[i][j]).sum()).collect()
+                        (0..n)
+                            .map(|i| (0..n).map(|j| u[j] * q[i][j]).sum())
+                            .collect()
                     };
                     for p in &mut lp.points {
                         p.coords = map(&p.coords);

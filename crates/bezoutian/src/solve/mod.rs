@@ -529,7 +529,9 @@ struct Run<'a> {
 enum Elimination {
     Points(Vec<Point>),
     NoFinite,
-    Failed,
+    /// The elimination failed (a zero or KSY-deficient Dixon matrix); `None`: not retried,
+    /// the same system already failed.
+    Failed(Option<LevelFailure>),
 }
 
 impl<'a> Run<'a> {
@@ -572,7 +574,7 @@ impl<'a> Run<'a> {
             prepare::Linear::Constant => {
                 return Ok(self.report(Solutions::None(NoSolution::ConstantEquation)));
             }
-            prepare::Linear::AllLinear => return self.substituted(),
+            prepare::Linear::All => return self.substituted(),
             prepare::Linear::Mixed { dependent } => dependent,
         };
         if !dependent.is_empty() {
@@ -587,7 +589,7 @@ impl<'a> Run<'a> {
             Elimination::Points(pts) => self.finish(&pts, &Affine::identity(n)),
             Elimination::NoFinite => Ok(self.report(Solutions::None(NoSolution::AtInfinity))),
             // the linear equations substituted, or else a perturbed system
-            Elimination::Failed => self.substituted(),
+            Elimination::Failed(_) => self.substituted(),
         }
     }
 
@@ -619,12 +621,12 @@ impl<'a> Run<'a> {
         let elim = if self.linear_eliminated > 0 {
             self.eliminate(&reduced)?
         } else {
-            Elimination::Failed
+            Elimination::Failed(None)
         };
         match elim {
             Elimination::Points(pts) => self.finish(&pts, &affine),
             Elimination::NoFinite => Ok(self.report(Solutions::None(NoSolution::AtInfinity))),
-            Elimination::Failed => {
+            Elimination::Failed(_) => {
                 self.termination = Termination::Perturbed;
                 let pts = self.perturbed(&reduced)?;
                 self.finish(&pts, &affine)
@@ -634,7 +636,10 @@ impl<'a> Run<'a> {
 
     /// Fewer equations than unknowns: no isolated solution; a random linear slice of the
     /// right codimension meets the solution set iff it is not empty.
-    fn underdetermined(&mut self, reduced: &[MultiPoly<f64>]) -> Result<SolveReport, BezoutianError> {
+    fn underdetermined(
+        &mut self,
+        reduced: &[MultiPoly<f64>],
+    ) -> Result<SolveReport, BezoutianError> {
         let nv = reduced.first().map_or(0, |p| p.nvars());
         let mut sliced: Vec<MultiPoly<f64>> = reduced.to_vec();
         while sliced.len() < nv {
@@ -649,9 +654,12 @@ impl<'a> Run<'a> {
             sliced.push(MultiPoly::from_terms(nv, t)?);
         }
         let outcome = if nv == 0 {
-            Solutions::PositiveDimensional { isolated: Vec::new() }
+            Solutions::PositiveDimensional {
+                isolated: Vec::new(),
+            }
         } else {
-            let sub = solve_system_report(&sliced, &self.ctx.opts.clone().with_seed(self.ctx.rng.0))?;
+            let sub =
+                solve_system_report(&sliced, &self.ctx.opts.clone().with_seed(self.ctx.rng.0))?;
             match sub.solutions {
                 Solutions::None(r) => Solutions::None(r),
                 _ => Solutions::PositiveDimensional {
@@ -673,7 +681,7 @@ impl<'a> Run<'a> {
                     Ok(self.points_or_none(lp))
                 }
                 Err(LevelFailure::Error(e)) => Err(e),
-                Err(_) => Ok(Elimination::Failed),
+                Err(f) => Ok(Elimination::Failed(Some(f))),
             };
         };
         self.blocks = blocks.len();
@@ -687,8 +695,10 @@ impl<'a> Run<'a> {
                     continue; // an equation became a non-zero constant: no solution here
                 };
                 if sub.len() < block.vars.len() {
-                    // an equation vanished: a positive-dimensional fiber over this branch
+                    // an equation vanished: over this branch the block is underdetermined, so
+                    // every solution over it lies on a positive-dimensional component (Krull)
                     self.evidence.not_isolated += 1;
+                    continue;
                 }
                 let lp = match solve_block(&sub, block.vars.len(), &mut self.ctx) {
                     Ok(lp) => lp,
@@ -702,7 +712,7 @@ impl<'a> Run<'a> {
                                 Ok(self.points_or_none(lp))
                             }
                             Err(LevelFailure::Error(e)) => Err(e),
-                            Err(_) => Ok(Elimination::Failed),
+                            Err(f) => Ok(Elimination::Failed(Some(f))),
                         };
                     }
                 };
@@ -723,7 +733,8 @@ impl<'a> Run<'a> {
             branches
                 .into_iter()
                 .map(|(k, m)| {
-                    let coords: Vec<Complex64> = k.into_iter().map(|z| z.unwrap_or_default()).collect();
+                    let coords: Vec<Complex64> =
+                        k.into_iter().map(|z| z.unwrap_or_default()).collect();
                     Point {
                         members: vec![coords.clone()],
                         coords,
@@ -762,13 +773,20 @@ impl<'a> Run<'a> {
                 q
             })
             .collect();
-        let lp = match solve_square(&pert, &mut self.ctx) {
-            Ok((lp, _)) => lp,
-            Err(e) => return Err(e.into_error()),
+        let points = match self.eliminate(&pert)? {
+            Elimination::Points(p) => p,
+            Elimination::NoFinite => Vec::new(),
+            Elimination::Failed(Some(f)) => return Err(f.into_error()),
+            Elimination::Failed(None) => {
+                return Err(BezoutianError::KsyConditionFailed {
+                    rank: self.ctx.stats.rank,
+                    rows: self.ctx.stats.dixon_size.0,
+                    cols: self.ctx.stats.dixon_size.1,
+                });
+            }
         };
         let sys = System::new(reduced);
-        Ok(lp
-            .points
+        Ok(points
             .into_iter()
             .flat_map(|p| p.members.into_iter())
             .map(|mut x| {
@@ -847,7 +865,8 @@ impl<'a> Run<'a> {
                 && polished.iter().all(|(_, a)| a.is_some())
                 && polished.iter().enumerate().all(|(i, (x, a))| {
                     polished[i + 1..].iter().all(|(y, b)| {
-                        let (ra, rb) = (a.map_or(0.0, |a| a.radius()), b.map_or(0.0, |b| b.radius()));
+                        let (ra, rb) =
+                            (a.map_or(0.0, |a| a.radius()), b.map_or(0.0, |b| b.radius()));
                         dist(x, y) > ra + rb
                     })
                 });
@@ -862,7 +881,11 @@ impl<'a> Run<'a> {
                 match group.as_slice() {
                     [(x, Some(a))] if each => simple.push((x.clone(), *a)),
                     _ => {
-                        let m = if each { group.len() } else { share * group.len() };
+                        let m = if each {
+                            group.len()
+                        } else {
+                            share * group.len()
+                        };
                         pending.push((group.into_iter().map(|(x, _)| x).collect(), m));
                     }
                 }
@@ -875,9 +898,10 @@ impl<'a> Run<'a> {
         let mut duplicates = 0;
         for (x, a) in simple {
             let r = a.radius();
-            if let Some(f) = out.iter_mut().find(|f| {
-                f.radius.is_some_and(|fr| dist(&f.y, &x) <= fr + r)
-            }) {
+            if let Some(f) = out
+                .iter_mut()
+                .find(|f| f.radius.is_some_and(|fr| dist(&f.y, &x) <= fr + r))
+            {
                 duplicates += 1;
                 if r < f.radius.unwrap_or(f64::INFINITY) {
                     f.y = x;
@@ -923,13 +947,18 @@ impl<'a> Run<'a> {
         let mut groups: Vec<(Vec<Vec<Complex64>>, usize)> = Vec::new();
         for (members, m) in pending {
             let mean = mean_point(&members);
-            if out.iter().any(|f| f.radius.is_some_and(|r| dist(&f.y, &mean) <= r.max(opts.merge_tol * norm(&mean).max(1.0)))) {
+            if out.iter().any(|f| {
+                f.radius.is_some_and(|r| {
+                    dist(&f.y, &mean) <= r.max(opts.merge_tol * norm(&mean).max(1.0))
+                })
+            }) {
                 duplicates += m;
                 continue;
             }
-            match groups.iter_mut().find(|(g, _)| {
-                dist(&mean_point(g), &mean) <= opts.merge_tol * norm(&mean).max(1.0)
-            }) {
+            match groups
+                .iter_mut()
+                .find(|(g, _)| dist(&mean_point(g), &mean) <= opts.merge_tol * norm(&mean).max(1.0))
+            {
                 Some(g) => {
                     g.0.extend(members);
                     g.1 += m;
@@ -1034,7 +1063,9 @@ impl<'a> Run<'a> {
             variable_scales: self.balance.scales(),
             linear_eliminated: self.linear_eliminated,
             blocks: self.blocks,
-            termination: if self.termination == Termination::AllFromEigenvectors && self.ctx.sub_solves > 0 {
+            termination: if self.termination == Termination::AllFromEigenvectors
+                && self.ctx.sub_solves > 0
+            {
                 Termination::WithSubSolves
             } else {
                 self.termination
@@ -1044,7 +1075,11 @@ impl<'a> Run<'a> {
 }
 
 /// [`Run::meets_random_hyperplane`] for the system `g`.
-fn slice_meets(g: &[MultiPoly<f64>], opts: &SolveOptions, rng: &mut Rng) -> Result<bool, BezoutianError> {
+fn slice_meets(
+    g: &[MultiPoly<f64>],
+    opts: &SolveOptions,
+    rng: &mut Rng,
+) -> Result<bool, BezoutianError> {
     let n = g.len();
     let nv = g.first().map_or(0, |p| p.nvars());
     if nv <= 1 {
@@ -1074,7 +1109,11 @@ fn slice_meets(g: &[MultiPoly<f64>], opts: &SolveOptions, rng: &mut Rng) -> Resu
         .iter()
         .map(|p| prepare::substitute_clean(p, &subs).map(|q| prepare::normalise(&q)))
         .collect::<Result<_, _>>()?;
-    let nonzero: Vec<MultiPoly<f64>> = restricted.iter().filter(|p| !p.is_zero()).cloned().collect();
+    let nonzero: Vec<MultiPoly<f64>> = restricted
+        .iter()
+        .filter(|p| !p.is_zero())
+        .cloned()
+        .collect();
     if nonzero.is_empty() {
         return Ok(true);
     }
@@ -1083,9 +1122,9 @@ fn slice_meets(g: &[MultiPoly<f64>], opts: &SolveOptions, rng: &mut Rng) -> Resu
     }
     let combos: Vec<MultiPoly<f64>> = (0..nv - 1)
         .map(|_| {
-            nonzero
-                .iter()
-                .fold(MultiPoly::zero(nv - 1), |acc, p| &acc + &p.scale(&rng.next()))
+            nonzero.iter().fold(MultiPoly::zero(nv - 1), |acc, p| {
+                &acc + &p.scale(&rng.next())
+            })
         })
         .collect();
     if combos.iter().any(|p| p.is_zero()) {

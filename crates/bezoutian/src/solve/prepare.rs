@@ -55,9 +55,15 @@ pub(crate) fn balance(polys: &[MultiPoly<f64>]) -> Balance {
     for d in 0..size {
         nm[d * size + d] += 1e-3;
     }
-    let lu = Lu::new(nm.iter().map(|&x| Complex64::new(x, 0.0)).collect(), size, 0.0);
+    let lu = Lu::new(
+        nm.iter().map(|&x| Complex64::new(x, 0.0)).collect(),
+        size,
+        0.0,
+    );
     let rc: Vec<Complex64> = rhs.iter().map(|&x| Complex64::new(x, 0.0)).collect();
-    let z = lu.solve(&rc).unwrap_or_else(|| vec![Complex64::new(0.0, 0.0); size]);
+    let z = lu
+        .solve(&rc)
+        .unwrap_or_else(|| vec![Complex64::new(0.0, 0.0); size]);
     let round = |x: f64| -> i32 {
         if x.is_finite() {
             x.round().clamp(-900.0, 900.0) as i32
@@ -173,7 +179,7 @@ pub(crate) enum Linear {
     /// An equation is a non-zero constant.
     Constant,
     /// Every equation is linear (solve directly).
-    AllLinear,
+    All,
     /// Some are not; `dependent`: linear equations that are combinations of the others.
     Mixed { dependent: Vec<usize> },
 }
@@ -187,7 +193,7 @@ pub(crate) fn linear_analysis(polys: &[MultiPoly<f64>]) -> Linear {
         .filter(|&i| polys[i].total_degree() == Some(1))
         .collect();
     if lin.len() == polys.len() {
-        return Linear::AllLinear;
+        return Linear::All;
     }
     let nv = polys.first().map_or(0, |p| p.nvars());
     let k = lin.len();
@@ -360,7 +366,10 @@ fn eliminate(a: &[f64], b: &[f64], k: usize, nv: usize) -> Elimination {
         .map(|i| {
             let mut r: Vec<f64> = a[i * nv..(i + 1) * nv].to_vec();
             r.push(b[i]);
-            let s = r[..nv].iter().fold(0.0f64, |m, x| m.max(x.abs())).max(r[nv].abs());
+            let s = r[..nv]
+                .iter()
+                .fold(0.0f64, |m, x| m.max(x.abs()))
+                .max(r[nv].abs());
             if s > 0.0 {
                 r.iter_mut().for_each(|x| *x /= s);
             }
@@ -466,7 +475,12 @@ mod tests {
         // x + y - 2 = 0, x^2 - y - 1 = 0 -> one quadratic in one unknown
         let f = poly(2, &[(&[1, 0], 1.0), (&[0, 1], 1.0), (&[0, 0], -2.0)]);
         let g = poly(2, &[(&[2, 0], 1.0), (&[0, 1], -1.0), (&[0, 0], -1.0)]);
-        let Reduced::System { polys, affine, dependent } = eliminate_linear(&[f, g]).unwrap() else {
+        let Reduced::System {
+            polys,
+            affine,
+            dependent,
+        } = eliminate_linear(&[f, g]).unwrap()
+        else {
             panic!()
         };
         assert_eq!((polys.len(), affine.free.len(), dependent), (1, 1, 0));
@@ -474,9 +488,15 @@ mod tests {
         // parallel lines
         let a = poly(2, &[(&[1, 0], 1.0), (&[0, 1], 2.0), (&[0, 0], -1.0)]);
         let b = poly(2, &[(&[1, 0], 2.0), (&[0, 1], 4.0), (&[0, 0], -3.0)]);
-        assert!(matches!(eliminate_linear(&[a.clone(), b]).unwrap(), Reduced::InconsistentLinear));
+        assert!(matches!(
+            eliminate_linear(&[a.clone(), b]).unwrap(),
+            Reduced::InconsistentLinear
+        ));
         // the same line twice: dependent, no unknown determined beyond one
-        let Reduced::System { dependent, affine, .. } = eliminate_linear(&[a.clone(), a.scale(&2.0)]).unwrap() else {
+        let Reduced::System {
+            dependent, affine, ..
+        } = eliminate_linear(&[a.clone(), a.scale(&2.0)]).unwrap()
+        else {
             panic!()
         };
         assert_eq!((dependent, affine.free.len()), (1, 1));
@@ -488,6 +508,9 @@ mod tests {
         };
         assert!(polys.is_empty() && affine.free.is_empty());
         let y = affine.lift(&[]);
-        assert!((y[0].re - 1.0).abs() < 1e-15 && y[1].re.abs() < 1e-15, "{y:?}");
+        assert!(
+            (y[0].re - 1.0).abs() < 1e-15 && y[1].re.abs() < 1e-15,
+            "{y:?}"
+        );
     }
 }
