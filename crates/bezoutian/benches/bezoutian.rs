@@ -120,6 +120,12 @@ fn bench_peer_systems(c: &mut Criterion) {
             include_str!("../peers/systems/quadrics4.txt"),
             16,
         ),
+        (
+            "quadrics5",
+            include_str!("../peers/systems/quadrics5.txt"),
+            32,
+        ),
+        ("ipp", include_str!("../peers/systems/ipp.txt"), 16),
         ("stage1", include_str!("../peers/systems/stage1.txt"), 8),
         (
             "double_root",

@@ -5,6 +5,7 @@ Usage (from the repository root):
 
     python3 crates/bezoutian/peers/corpus.py generate   # (re)writes the generated systems
     python3 crates/bezoutian/peers/corpus.py counts     # runs Singular, writes counts.json
+    python3 crates/bezoutian/peers/corpus.py fresh      # other seeds: Singular vs bezoutian
 
 `generate` writes crates/bezoutian/tests/corpus/NAME.txt for every system defined below (the
 hand-written ones and the seeded families: random linear systems, dense quadrics and cubics,
@@ -462,11 +463,80 @@ def counts(only=None):
         f.write("\n")
 
 
+def fresh_systems():
+    """The seeded families with seeds the corpus does not use (the issue's "hidden systems of
+    each kind": other coefficients, sizes and seeds). No three dense cubics: with 27 roots
+    Singular's exact real count (`nrRootsDeterm`) takes tens of minutes here."""
+    out = {}
+    for n in (2, 3, 5, 8):
+        for seed in (11, 12):
+            out[f"linear_{n}_s{seed}"] = linear(n, seed)
+    for n, d, seeds in ((2, 2, (11, 12)), (3, 2, (11, 12)), (4, 2, (11,)), (2, 3, (11,)), (2, 4, (11,))):
+        for s in seeds:
+            out[f"dense_{n}x{d}_s{s}"] = dense(n, d, s)
+    for s in (11, 12, 13):
+        out[f"ipp_random_s{s}"] = ipp_random(s)
+    for n in (13, 18):
+        out[f"wilkinson{n}"] = wilkinson(n)
+    return out
+
+
+def solve_counts(path):
+    """Status and the four counts of bezoutian's answer (`target/release/examples/solve`),
+    every root checked by its backward error."""
+    exe = os.path.join(HERE, "..", "..", "..", "target", "release", "examples", "solve")
+    out = subprocess.run([exe, path], capture_output=True, text=True)
+    if out.returncode != 0:
+        return {"error": out.stderr.strip()[-200:]}
+    d = json.loads(out.stdout)
+    names, polys = parse_system(path)
+    roots = d["roots"]
+    worst = 0.0
+    for r in roots:
+        p = [complex(z["re"], z["im"]) for z in r["coords"]]
+        worst = max([worst] + [f.backward_error(p) for f in polys])
+    return {
+        "status": d["status"],
+        "roots": sum(r["multiplicity"] for r in roots),
+        "distinct": len(roots),
+        "real_distinct": sum(1 for r in roots if r["real"]),
+        "real_roots": sum(r["multiplicity"] for r in roots if r["real"]),
+        "worst_backward_error": worst,
+    }
+
+
+def fresh():
+    """Fresh seeds: Singular's counts against bezoutian's, printed as a table; exit 1 on a
+    difference or a backward error above 1e-8 (build the example first:
+    `cargo build --release -p bezoutian --example solve`)."""
+    keys = ("status", "roots", "distinct", "real_distinct", "real_roots")
+    bad = 0
+    print("| system | Singular (status, roots, distinct, real distinct, real) | bezoutian | worst backward error |")
+    print("|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, (comment, lines) in sorted(fresh_systems().items()):
+            path = os.path.join(tmp, name + ".txt")
+            with open(path, "w") as f:
+                f.write(f"# {comment}\n" + "\n".join(lines) + "\n")
+            want = singular_counts(path)
+            got = solve_counts(path)
+            w = tuple(want.get(k) for k in keys)
+            g = tuple(got.get(k) for k in keys)
+            err = got.get("worst_backward_error", float("nan"))
+            ok = w == g and err <= 1e-8
+            bad += not ok
+            print(f"| {name} | {w} | {g if 'error' not in got else got['error']} | {err:.1e} |" + ("" if ok else " **differs**"))
+            sys.stdout.flush()
+    sys.exit(1 if bad else 0)
+
+
 if __name__ == "__main__":
     cmd = sys.argv[1] if len(sys.argv) > 1 else ""
     if cmd == "generate":
         generate()
     elif cmd == "counts":
         counts(set(sys.argv[2:]) or None)
+    elif cmd == "fresh":
+        fresh()
     else:
         sys.exit(__doc__)

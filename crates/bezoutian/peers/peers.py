@@ -3,7 +3,7 @@
 
 Usage (from the repository root):
 
-    python3 crates/bezoutian/peers/peers.py [--repeat N] [--bertini-python PATH]
+    python3 crates/bezoutian/peers/peers.py [--repeat N] [--bertini-python PATH] [NAME ...]
 
 For every system in crates/bezoutian/peers/systems/*.txt (one polynomial per line, the
 format of bezoutian's `solve` example) it runs
@@ -294,13 +294,16 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=20)
     ap.add_argument("--bertini-python", default="/tmp/peers-venv/bin/python")
+    ap.add_argument("systems", nargs="*", help="names of systems/*.txt to run (default: all)")
     args = ap.parse_args()
     subprocess.run(
         ["cargo", "build", "--release", "-q", "-p", "bezoutian", "--example", "solve"],
         cwd=ROOT,
         check=True,
     )
-    order = ["conics", "quadrics3", "quadrics4", "stage1", "double_root", "complex_only"]
+    order = args.systems or [
+        "conics", "quadrics3", "quadrics4", "quadrics5", "ipp", "stage1", "double_root", "complex_only",
+    ]
     rows = []
     for name in order:
         path = os.path.join(SYSTEMS, name + ".txt")

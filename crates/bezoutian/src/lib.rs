@@ -37,9 +37,22 @@
 //! Dixon polynomial is expanded on packed sparse exponents after degree bounds of every
 //! variable are known, so a [`WorkBudget`] refuses a hopeless system before building it.
 //!
-//! If the resultant vanishes identically (a common factor, a curve of solutions) there is
-//! no finite list of roots; this is reported as
-//! [`BezoutianError::IdenticallyVanishingResultant`], never as made-up roots.
+//! Around the pencil ([`solve_system`] states every step): the system is balanced first
+//! (unknowns and equations scaled by powers of two, so roots of size `1e-6` or `1e6` are
+//! solved as roots of size 1 are), linear equations are solved directly and substituted, and
+//! a block-triangular system is solved block by block. Every point is certified by Smale's
+//! α-test (a simple root with an error bound, kept apart from every other certified root) or
+//! given the multiplicity of its local dual space. The outcome is a [`Solutions`]: the
+//! isolated points, or none (with the reason: inconsistent linear equations, or no finite
+//! eigenvalue — every solution at infinity), or a positive-dimensional component (a local
+//! dual space that keeps growing, confirmed by a random hyperplane section) with the
+//! isolated points beside it — never made-up roots.
+//!
+//! **Exact determinants** of polynomial matrices over the rationals are multi-modular:
+//! the determinant modulo 62-bit primes at sample points of the hidden variable
+//! (interpolated), the primes combined by the Chinese remainder theorem until a Hadamard
+//! bound is passed ([`PolyMatrix::<BigRational>::det`]); [`resultant`] eliminates one
+//! variable of multivariate polynomials (Kronecker substitution of the others).
 //!
 //! **Elimination templates: the action matrix.** For a *family* of systems solved again and
 //! again (the forward kinematics of a hexapod), an [`EliminationTemplate`] fixes once which
@@ -76,6 +89,8 @@
 //! - `num-rational`, `num-bigint`: exact `BigRational` coefficients (exact resultants,
 //!   exact parsing of decimals).
 //! - `num-traits`: `Zero`/`One` for the coefficient trait.
+//! - `num-integer`: `mod_floor` of big integers (residues modulo a prime, multi-modular
+//!   determinants).
 //! - `thiserror`: the typed [`BezoutianError`].
 //!
 //! ## Tolerances
@@ -102,6 +117,11 @@ mod roots;
 mod solve;
 mod template;
 mod uni;
+
+// The README's example is compiled as a doc-test.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctest;
 
 /// The `faer` this crate is built with (its matrices are the input of
 /// [`generalized_eigen_checked`] and [`polynomial_eigen_checked`]).

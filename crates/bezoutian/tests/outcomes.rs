@@ -148,30 +148,71 @@ proptest! {
     /// with default options, each certified.
     #[test]
     fn six_r_structure_with_random_coefficients(seed in any::<u64>()) {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut r = || rng.random_range(-1.0..1.0);
-        let n = 8;
-        let m = |vars: &[usize], c: f64| {
-            let mut e = vec![0u32; n];
-            for &v in vars {
-                e[v] += 1;
-            }
-            (e, c)
-        };
-        let sys = vec![
-            poly(n, &[m(&[0, 2], r()), m(&[1, 2], r()), m(&[0], r()), m(&[1], r()), m(&[3], r()), m(&[6], 1.0), m(&[], r())]),
-            poly(n, &[m(&[0, 2], r()), m(&[1, 2], r()), m(&[0], r()), m(&[1], r()), m(&[3], r()), m(&[], r())]),
-            poly(n, &[m(&[5, 7], 1.0), m(&[0], r()), m(&[1], r())]),
-            poly(n, &[m(&[0], r()), m(&[1], r()), m(&[], 0.2 * r())]),
-            poly(n, &[m(&[0, 0], 1.0), m(&[1, 1], 1.0), m(&[], -1.0)]),
-            poly(n, &[m(&[2, 2], 1.0), m(&[3, 3], 1.0), m(&[], -1.0)]),
-            poly(n, &[m(&[4, 4], 1.0), m(&[5, 5], 1.0), m(&[], -1.0)]),
-            poly(n, &[m(&[6, 6], 1.0), m(&[7, 7], 1.0), m(&[], -1.0)]),
-        ];
-        let s = solve_system(&sys, &SolveOptions::default()).unwrap();
+        let s = solve_system(&six_r(seed), &SolveOptions::default()).unwrap();
         prop_assert_eq!(s.count(), 16, "{:?}", s);
         prop_assert!(s.roots().iter().all(|x| x.multiplicity == 1 && x.residual < 1e-12));
     }
+}
+
+/// The 6R inverse-position structure (ipp) with coefficients drawn from `seed`.
+fn six_r(seed: u64) -> Vec<MultiPoly<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut r = || rng.random_range(-1.0..1.0);
+    let n = 8;
+    let m = |vars: &[usize], c: f64| {
+        let mut e = vec![0u32; n];
+        for &v in vars {
+            e[v] += 1;
+        }
+        (e, c)
+    };
+    vec![
+        poly(
+            n,
+            &[
+                m(&[0, 2], r()),
+                m(&[1, 2], r()),
+                m(&[0], r()),
+                m(&[1], r()),
+                m(&[3], r()),
+                m(&[6], 1.0),
+                m(&[], r()),
+            ],
+        ),
+        poly(
+            n,
+            &[
+                m(&[0, 2], r()),
+                m(&[1, 2], r()),
+                m(&[0], r()),
+                m(&[1], r()),
+                m(&[3], r()),
+                m(&[], r()),
+            ],
+        ),
+        poly(n, &[m(&[5, 7], 1.0), m(&[0], r()), m(&[1], r())]),
+        poly(n, &[m(&[0], r()), m(&[1], r()), m(&[], 0.2 * r())]),
+        poly(n, &[m(&[0, 0], 1.0), m(&[1, 1], 1.0), m(&[], -1.0)]),
+        poly(n, &[m(&[2, 2], 1.0), m(&[3, 3], 1.0), m(&[], -1.0)]),
+        poly(n, &[m(&[4, 4], 1.0), m(&[5, 5], 1.0), m(&[], -1.0)]),
+        poly(n, &[m(&[6, 6], 1.0), m(&[7, 7], 1.0), m(&[], -1.0)]),
+    ]
+}
+
+/// A 6R instance (found by the proptest above) where, over one branch of `(x1, x2)`, the
+/// block in `(x3, x4)` has a complex-conjugate pair whose values of the random linear form
+/// nearly coincide: the pair is one eigenvalue cluster, and substituting its mean (a real
+/// point that is no root) into the later blocks lost 8 of the 16 roots.
+#[test]
+fn six_r_conjugate_pair_in_one_cluster_keeps_both_roots() {
+    let s = solve_system(&six_r(6954293717410456419), &SolveOptions::default()).unwrap();
+    assert_eq!(s.count(), 16, "{s:?}");
+    assert_eq!(s.roots().iter().filter(|x| x.is_real).count(), 8, "{s:?}");
+    assert!(
+        s.roots()
+            .iter()
+            .all(|x| x.multiplicity == 1 && x.residual < 1e-12)
+    );
 }
 
 /// Wilkinson's polynomials `prod (x - k)`, `k = 1..n`: every root real (issue 24: the

@@ -674,20 +674,13 @@ impl<'a> Run<'a> {
     fn eliminate(&mut self, reduced: &[MultiPoly<f64>]) -> Result<Elimination, BezoutianError> {
         let blocks = blocks::blocks(reduced).filter(|b| b.len() > 1);
         let Some(blocks) = blocks else {
-            self.blocks = 1;
-            return match solve_square(reduced, &mut self.ctx) {
-                Ok((lp, attempt)) => {
-                    self.attempt = attempt;
-                    Ok(self.points_or_none(lp))
-                }
-                Err(LevelFailure::Error(e)) => Err(e),
-                Err(f) => Ok(Elimination::Failed(Some(f))),
-            };
+            return self.whole(reduced);
         };
         self.blocks = blocks.len();
         let nv = reduced[0].nvars();
         // branches: values of the unknowns solved so far, and their multiplicity
         let mut branches: Vec<(Vec<Option<Complex64>>, usize)> = vec![(vec![None; nv], 1)];
+        let iterations = self.ctx.opts.newton_iterations;
         for block in &blocks {
             let mut next = Vec::new();
             for (known, mult) in &branches {
@@ -705,23 +698,20 @@ impl<'a> Run<'a> {
                     Err(LevelFailure::Error(e)) => return Err(e),
                     Err(_) => {
                         // fall back to the whole system at once
-                        self.blocks = 1;
-                        return match solve_square(reduced, &mut self.ctx) {
-                            Ok((lp, attempt)) => {
-                                self.attempt = attempt;
-                                Ok(self.points_or_none(lp))
-                            }
-                            Err(LevelFailure::Error(e)) => Err(e),
-                            Err(f) => Ok(Elimination::Failed(Some(f))),
-                        };
+                        return self.whole(reduced);
                     }
                 };
-                for p in lp.points {
+                let bsys = System::new(&sub);
+                for (coords, m) in lp
+                    .points
+                    .into_iter()
+                    .flat_map(|p| block_branches(p, &bsys, iterations))
+                {
                     let mut k = known.clone();
                     for (pos, &v) in block.vars.iter().enumerate() {
-                        k[v] = Some(p.coords[pos]);
+                        k[v] = Some(coords[pos]);
                     }
-                    next.push((k, mult * p.multiplicity));
+                    next.push((k, mult * m));
                 }
             }
             branches = next;
@@ -743,6 +733,19 @@ impl<'a> Run<'a> {
                 })
                 .collect(),
         ))
+    }
+
+    /// The reduced system as one block.
+    fn whole(&mut self, reduced: &[MultiPoly<f64>]) -> Result<Elimination, BezoutianError> {
+        self.blocks = 1;
+        match solve_square(reduced, &mut self.ctx) {
+            Ok((lp, attempt)) => {
+                self.attempt = attempt;
+                Ok(self.points_or_none(lp))
+            }
+            Err(LevelFailure::Error(e)) => Err(e),
+            Err(f) => Ok(Elimination::Failed(Some(f))),
+        }
     }
 
     fn points_or_none(&mut self, lp: LevelPoints) -> Elimination {
@@ -971,6 +974,9 @@ impl<'a> Run<'a> {
             let spread = members.iter().map(|p| dist(p, &c)).fold(0.0, f64::max);
             sys.newton(&mut c, 2);
             if sys.residual(&c) > opts.final_tol {
+                // eigenvalues that stood for roots gave no root: never dropped in silence
+                // (another seed is tried, see `solve_system_report`)
+                self.evidence.mismatch.get_or_insert((0, m));
                 continue;
             }
             let order = (m as u32 + 1).max(2);
@@ -1204,6 +1210,36 @@ fn mean_point(members: &[Vec<Complex64>]) -> Vec<Complex64> {
     (0..k)
         .map(|v| members.iter().map(|p| p[v]).sum::<Complex64>() / n)
         .collect()
+}
+
+/// The branches a block's point opens for the blocks after it: `(coordinates, multiplicity)`.
+/// A point that stands for a cluster of eigenvalues with one member per eigenvalue (see
+/// `level::resolve_clusters`) is split into its members when, as in the final
+/// classification, every member polished on the block's equations is certified by the
+/// α-test and their balls are pairwise disjoint: distinct roots whose values of the linear
+/// form nearly coincide (a conjugate pair, say), whose mean is no root and must not be
+/// substituted into the later blocks. Otherwise the point is one candidate multiple root.
+fn block_branches(p: Point, sys: &System, iterations: usize) -> Vec<(Vec<Complex64>, usize)> {
+    if p.members.len() < 2 || p.members.len() != p.multiplicity {
+        return vec![(p.coords, p.multiplicity)];
+    }
+    let mut polished = Vec::with_capacity(p.members.len());
+    for mut x in p.members.iter().cloned() {
+        sys.newton(&mut x, iterations);
+        match alpha_test(sys, &x).filter(|a| a.certified()) {
+            Some(a) => polished.push((x, a.radius())),
+            None => return vec![(p.coords, p.multiplicity)],
+        }
+    }
+    let apart = polished
+        .iter()
+        .enumerate()
+        .all(|(i, (x, ra))| polished[i + 1..].iter().all(|(y, rb)| dist(x, y) > ra + rb));
+    if apart {
+        polished.into_iter().map(|(x, _)| (x, 1)).collect()
+    } else {
+        vec![(p.coords, p.multiplicity)]
+    }
 }
 
 /// The equations `eqs` of a block with the known unknowns substituted, as polynomials in the
