@@ -40,7 +40,7 @@ from fractions import Fraction
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from peers import parse_system  # noqa: E402
+from peers import parse_system, singular_output  # noqa: E402
 
 CORPUS = os.path.abspath(os.path.join(HERE, "..", "tests", "corpus"))
 
@@ -391,13 +391,7 @@ def run_singular_script(template, names, polys):
     script = template.format(
         ring=",".join(names), ideal=",\n  ".join(p.singular(names) for p in polys), exact_limit=EXACT_LIMIT
     )
-    with tempfile.NamedTemporaryFile("w", suffix=".sing", delete=False) as f:
-        f.write(script)
-        fname = f.name
-    try:
-        out = subprocess.run(["Singular", "-q", "--no-warn", fname], capture_output=True, text=True, timeout=3600)
-    finally:
-        os.unlink(fname)
+    out = singular_output(script, timeout=3600)
     return out.stdout + "\n" + out.stderr
 
 

@@ -176,6 +176,17 @@ def parse_singular_number(s):
     return complex(float(real) if real else 0.0, sign * float(s[k + 2 :]))
 
 
+def singular_output(script, timeout=1800):
+    """Runs a Singular script (from a temporary file) and returns the finished process."""
+    with tempfile.NamedTemporaryFile("w", suffix=".sing", delete=False) as f:
+        f.write(script)
+        name = f.name
+    try:
+        return subprocess.run(["Singular", "-q", "--no-warn", name], capture_output=True, text=True, timeout=timeout)
+    finally:
+        os.unlink(name)
+
+
 def run_singular(names, polys, repeat):
     exe = shutil.which("Singular")
     if not exe:
@@ -214,13 +225,7 @@ for (a = 1; a <= size(SOL); a++) {{
 }}
 quit;
 """
-    with tempfile.NamedTemporaryFile("w", suffix=".sing", delete=False) as f:
-        f.write(script)
-        name = f.name
-    try:
-        out = subprocess.run([exe, "-q", "--no-warn", name], capture_output=True, text=True, timeout=1800)
-    finally:
-        os.unlink(name)
+    out = singular_output(script)
     pts, count, seconds = [], 0, None
     for line in out.stdout.splitlines():
         if line.startswith("TIME "):

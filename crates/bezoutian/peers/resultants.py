@@ -28,11 +28,12 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+sys.path.insert(0, HERE)
+from peers import singular_output  # noqa: E402
 
 
 def g_text():
@@ -80,13 +81,7 @@ print("DEG " + string(deg(rs)));
 print("AT1 " + string(subst(rs, x, 1)));
 quit;
 """
-    with tempfile.NamedTemporaryFile("w", suffix=".sing", delete=False) as fh:
-        fh.write(script)
-        name = fh.name
-    try:
-        out = subprocess.run([exe, "-q", "--no-warn", name], capture_output=True, text=True, timeout=3600)
-    finally:
-        os.unlink(name)
+    out = singular_output(script, timeout=3600)
     d = {}
     for line in out.stdout.splitlines():
         if line.startswith("TIME "):
