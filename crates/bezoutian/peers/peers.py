@@ -3,7 +3,7 @@
 
 Usage (from the repository root):
 
-    python3 crates/bezoutian/peers/peers.py [--repeat N] [--bertini-python PATH]
+    python3 crates/bezoutian/peers/peers.py [--repeat N] [--bertini-python PATH] [NAME ...]
 
 For every system in crates/bezoutian/peers/systems/*.txt (one polynomial per line, the
 format of bezoutian's `solve` example) it runs
@@ -176,6 +176,17 @@ def parse_singular_number(s):
     return complex(float(real) if real else 0.0, sign * float(s[k + 2 :]))
 
 
+def singular_output(script, timeout=1800):
+    """Runs a Singular script (from a temporary file) and returns the finished process."""
+    with tempfile.NamedTemporaryFile("w", suffix=".sing", delete=False) as f:
+        f.write(script)
+        name = f.name
+    try:
+        return subprocess.run(["Singular", "-q", "--no-warn", name], capture_output=True, text=True, timeout=timeout)
+    finally:
+        os.unlink(name)
+
+
 def run_singular(names, polys, repeat):
     exe = shutil.which("Singular")
     if not exe:
@@ -214,13 +225,7 @@ for (a = 1; a <= size(SOL); a++) {{
 }}
 quit;
 """
-    with tempfile.NamedTemporaryFile("w", suffix=".sing", delete=False) as f:
-        f.write(script)
-        name = f.name
-    try:
-        out = subprocess.run([exe, "-q", "--no-warn", name], capture_output=True, text=True, timeout=1800)
-    finally:
-        os.unlink(name)
+    out = singular_output(script)
     pts, count, seconds = [], 0, None
     for line in out.stdout.splitlines():
         if line.startswith("TIME "):
@@ -294,13 +299,16 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=20)
     ap.add_argument("--bertini-python", default="/tmp/peers-venv/bin/python")
+    ap.add_argument("systems", nargs="*", help="names of systems/*.txt to run (default: all)")
     args = ap.parse_args()
     subprocess.run(
         ["cargo", "build", "--release", "-q", "-p", "bezoutian", "--example", "solve"],
         cwd=ROOT,
         check=True,
     )
-    order = ["conics", "quadrics3", "quadrics4", "stage1", "double_root", "complex_only"]
+    order = args.systems or [
+        "conics", "quadrics3", "quadrics4", "quadrics5", "ipp", "stage1", "double_root", "complex_only",
+    ]
     rows = []
     for name in order:
         path = os.path.join(SYSTEMS, name + ".txt")

@@ -37,9 +37,22 @@
 //! Dixon polynomial is expanded on packed sparse exponents after degree bounds of every
 //! variable are known, so a [`WorkBudget`] refuses a hopeless system before building it.
 //!
-//! If the resultant vanishes identically (a common factor, a curve of solutions) there is
-//! no finite list of roots; this is reported as
-//! [`BezoutianError::IdenticallyVanishingResultant`], never as made-up roots.
+//! Around the pencil ([`solve_system`] states every step): the system is balanced first
+//! (unknowns and equations scaled by powers of two, so roots of size `1e-6` or `1e6` are
+//! solved as roots of size 1 are), linear equations are solved directly and substituted, and
+//! a block-triangular system is solved block by block. Every point is certified by Smale's
+//! α-test (a simple root with an error bound, kept apart from every other certified root) or
+//! given the multiplicity of its local dual space. The outcome is a [`Solutions`]: the
+//! isolated points, or none (with the reason: inconsistent linear equations, or no finite
+//! eigenvalue — every solution at infinity), or a positive-dimensional component (a local
+//! dual space that keeps growing, confirmed by a random hyperplane section) with the
+//! isolated points beside it — never made-up roots.
+//!
+//! **Exact determinants** of polynomial matrices over the rationals are multi-modular:
+//! the determinant modulo 62-bit primes at sample points of the hidden variable
+//! (interpolated), the primes combined by the Chinese remainder theorem until a Hadamard
+//! bound is passed ([`PolyMatrix::<BigRational>::det`]); [`resultant`] eliminates one
+//! variable of multivariate polynomials (Kronecker substitution of the others).
 //!
 //! **Elimination templates: the action matrix.** For a *family* of systems solved again and
 //! again (the forward kinematics of a hexapod), an [`EliminationTemplate`] fixes once which
@@ -76,6 +89,8 @@
 //! - `num-rational`, `num-bigint`: exact `BigRational` coefficients (exact resultants,
 //!   exact parsing of decimals).
 //! - `num-traits`: `Zero`/`One` for the coefficient trait.
+//! - `num-integer`: `mod_floor` of big integers (residues modulo a prime, multi-modular
+//!   determinants).
 //! - `thiserror`: the typed [`BezoutianError`].
 //!
 //! ## Tolerances
@@ -89,36 +104,53 @@ mod coeff;
 mod dixon;
 mod error;
 mod eval;
+mod lu;
 mod matrix;
+mod modp;
 mod multi;
 mod packed;
 mod parse;
 mod pencil;
+mod real_roots;
 mod resultant;
 mod roots;
 mod solve;
 mod template;
 mod uni;
 
+// The README's example is compiled as a doc-test.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctest;
+
+/// The `faer` this crate is built with (its matrices are the input of
+/// [`generalized_eigen_checked`] and [`polynomial_eigen_checked`]).
+pub use faer;
+/// The complex numbers of roots and coordinates.
+pub use num_complex::{self, Complex64};
+/// Exact rational coefficients.
+pub use num_rational::{self, BigRational};
+
 pub use coeff::{Coeff, rational_from_f64};
 pub use dixon::{
     DixonMatrix, DixonResultant, WorkBudget, dixon_matrix, dixon_matrix_with_budget,
     dixon_resultant_exact, dixon_resultant_numeric,
 };
-pub use error::BezoutianError;
-pub use matrix::PolyMatrix;
-pub use multi::MultiPoly;
-pub use parse::parse_system;
+pub use error::{BezoutianError, BudgetStage, ParseErrorKind, ResidualCheck, VanishingCause};
+pub use matrix::{PolyDet, PolyMatrix};
+pub use multi::{DisplayWith, MultiPoly};
+pub use parse::{parse_system, parse_system_with};
 pub use pencil::{
     Eigenpair, PencilEigen, PencilOptions, PencilScalar, PolyEigen, PolyEigenpair, QzRoute,
     generalized_eigen_checked, polynomial_eigen_checked,
 };
-pub use resultant::{cayley_bezout_matrix, sylvester_matrix};
+pub use resultant::{cayley_bezout_matrix, resultant, sylvester_matrix};
 pub use roots::{
     Root, RootMethod, RootOptions, companion_eigenvalues, complex_roots, univariate_roots,
 };
 pub use solve::{
-    SolveOptions, SolveReport, SystemRoot, Termination, solve_system, solve_system_report,
+    NoSolution, Solutions, SolveOptions, SolveReport, SystemRoot, Termination, solve_system,
+    solve_system_report,
 };
 pub use template::{EliminationTemplate, TemplateOptions, TemplateRoot, TemplateSolve};
 pub use uni::UniPoly;
