@@ -369,3 +369,55 @@ fn fk_all_says_when_the_homotopy_had_to_run() {
         "{text}"
     );
 }
+
+/// The lengths of the built-in nominal turned by `deg` about the vertical through its home
+/// position (90° is a singularity of this robot: forward-kinematics' `pose_condition` tests).
+fn turned_lengths(deg: f64) -> String {
+    let g = platform_model::builtin("nategh-agheli-2009").unwrap();
+    let home = g.home();
+    let pose = home.rotated_about(
+        &home.position,
+        &nalgebra::Vector3::z_axis(),
+        deg.to_radians(),
+    );
+    g.leg_lengths(&pose).map(|x| format!("{x:.12}")).join(",")
+}
+
+#[test]
+fn fk_reports_the_pose_condition_and_warns_near_a_singularity() {
+    let robot = "builtin:nategh-agheli-2009";
+    // 10° from home: a 1 µm leg error moves a platform point by a few µm, no warning
+    let calm = turned_lengths(10.0);
+    let v = json(&gough_calib(&[
+        "fk",
+        "--robot",
+        robot,
+        "--lengths",
+        &calm,
+        "--json",
+    ]));
+    let c = &v["solutions"][0]["condition"];
+    let mm = c["mm_per_um"].as_f64().unwrap();
+    assert!((1e-3..1e-2).contains(&mm), "{c}");
+    assert!(c["deg_per_um"].as_f64().unwrap() > 0.0, "{c}");
+    assert!((1..=6).contains(&c["worst_leg"].as_u64().unwrap()), "{c}");
+    assert_eq!(c["near_singularity"], false);
+    let text = stdout(&gough_calib(&["fk", "--robot", robot, "--lengths", &calm]));
+    assert!(text.contains("sensitivity: 1 µm on leg"), "{text}");
+    assert!(!text.contains("WARNING"), "{text}");
+    // 0.01° from the singularity: the pose found is the planted one, and the report warns
+    let close = turned_lengths(89.99);
+    let v = json(&gough_calib(&[
+        "fk",
+        "--robot",
+        robot,
+        "--lengths",
+        &close,
+        "--json",
+    ]));
+    let c = &v["solutions"][0]["condition"];
+    assert_eq!(c["near_singularity"], true, "{v}");
+    assert!(c["mm_per_um"].as_f64().unwrap() > 0.1, "{c}");
+    let text = stdout(&gough_calib(&["fk", "--robot", robot, "--lengths", &close]));
+    assert!(text.contains("WARNING: near a singularity"), "{text}");
+}

@@ -49,6 +49,35 @@ pub struct SolutionReport {
     pub residual_mm: f64,
     /// Rotation (platform frame → base frame), rows.
     pub rotation: [[Coordinate; 3]; 3],
+    /// How far a 1 µm leg error moves this pose (the pose near home only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub condition: Option<ConditionReport>,
+}
+
+/// The condition of a pose ([`crate::pose_condition`]) as `fk --json` writes it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConditionReport {
+    /// Largest displacement of a platform attachment point (mm) for a 1 µm error on one leg
+    /// (`null` in the JSON when infinite: a singular pose).
+    pub mm_per_um: f64,
+    /// Largest rotation (degrees) for a 1 µm error on one leg.
+    pub deg_per_um: f64,
+    /// The leg (1-based) whose error moves the platform most.
+    pub worst_leg: usize,
+    /// Whether `mm_per_um` exceeds [`crate::NEAR_SINGULAR_MM_PER_UM`].
+    pub near_singularity: bool,
+}
+
+impl ConditionReport {
+    /// The report of a [`PoseCondition`](crate::PoseCondition).
+    pub fn new(c: &crate::PoseCondition) -> Self {
+        ConditionReport {
+            mm_per_um: c.mm_per_um,
+            deg_per_um: c.deg_per_um,
+            worst_leg: c.worst_leg + 1,
+            near_singularity: c.near_singularity(crate::NEAR_SINGULAR_MM_PER_UM),
+        }
+    }
 }
 
 impl SolutionReport {
@@ -62,6 +91,7 @@ impl SolutionReport {
             rotation: std::array::from_fn(|i| {
                 std::array::from_fn(|j| Coordinate::Real(pose.rotation[(i, j)]))
             }),
+            condition: None,
         }
     }
 
@@ -80,6 +110,7 @@ impl SolutionReport {
             real: s.real,
             residual_mm: s.residual_mm,
             rotation: s.rotation.map(|r| r.map(c)),
+            condition: None,
         }
     }
 }
@@ -105,11 +136,13 @@ pub struct PosesReport {
 }
 
 impl PosesReport {
-    /// The one pose near home, with its residual.
-    pub fn near(pose: &Pose, residual_mm: f64) -> Self {
+    /// The one pose near home, with its residual and its condition.
+    pub fn near(pose: &Pose, residual_mm: f64, condition: &crate::PoseCondition) -> Self {
+        let mut solution = SolutionReport::of_pose(pose, residual_mm);
+        solution.condition = Some(ConditionReport::new(condition));
         PosesReport {
             method: None,
-            solutions: vec![SolutionReport::of_pose(pose, residual_mm)],
+            solutions: vec![solution],
         }
     }
 

@@ -7,7 +7,8 @@ use std::io::{self, Write};
 use forward_kinematics::accuracy::{ReachError, Reached, ReachedBy, reach};
 use forward_kinematics::report::{PosesReport, method_name};
 use forward_kinematics::{
-    Assembly, FkError, SolveOptions, SolveTermination, TrackOptions, solve_all,
+    Assembly, FkError, NEAR_SINGULAR_MM_PER_UM, PoseCondition, SolveOptions, SolveTermination,
+    TrackOptions, pose_condition, solve_all,
 };
 use platform_model::{Geometry, Num};
 
@@ -48,8 +49,8 @@ pub(crate) struct Config {
 /// The pose near home, or every assembly mode; with the lengths asked for.
 #[derive(Debug)]
 pub(crate) enum Report {
-    /// The pose near home.
-    Near(Reached),
+    /// The pose near home, and how a 1 µm leg error moves it.
+    Near(Reached, PoseCondition),
     /// Every assembly mode.
     All {
         /// The lengths.
@@ -118,7 +119,10 @@ impl Command for Config {
             &track,
             &SolveOptions::default(),
         )
-        .map(Report::Near)
+        .map(|near| {
+            let condition = pose_condition(&robot, &near.pose);
+            Report::Near(near, condition)
+        })
         .map_err(|e| match e {
             ReachError::Fk(e) => fk_error(&name, e),
             other => CliError::no_solution(&other),
@@ -127,10 +131,13 @@ impl Command for Config {
 
     fn print(&self, r: &Report, out: &mut dyn Write) -> io::Result<()> {
         match (r, self.json) {
-            (Report::Near(near), true) => {
-                render::json(out, &PosesReport::near(&near.pose, near.residual_mm))
+            (Report::Near(near, c), true) => {
+                render::json(out, &PosesReport::near(&near.pose, near.residual_mm, c))
             }
-            (Report::Near(near), false) => write_pose(&self.robot, near, out),
+            (Report::Near(near, c), false) => {
+                write_pose(&self.robot, near, out)?;
+                write_condition(c, out)
+            }
             (Report::All { assembly, .. }, true) => render::json(out, &PosesReport::all(assembly)),
             (Report::All { lengths, assembly }, false) => {
                 write_modes(&self.robot, lengths, assembly, out)
@@ -259,6 +266,34 @@ fn write_pose(robot: &RobotSpec, near: &Reached, out: &mut dyn Write) -> io::Res
         "  largest leg-length error {:.3e} mm",
         near.residual_mm
     )
+}
+
+/// How far a 1 µm leg error moves the pose; a warning near a singularity.
+fn write_condition(c: &PoseCondition, out: &mut dyn Write) -> io::Result<()> {
+    if !c.mm_per_um.is_finite() {
+        return writeln!(
+            out,
+            "  WARNING: the pose is singular: a leg-length error moves the platform by an \
+             unbounded amount (the lengths do not determine the pose)"
+        );
+    }
+    writeln!(
+        out,
+        "  sensitivity: 1 µm on leg {} moves a platform point by {:.3} µm and turns the platform \
+         by {:.2e}° (the worst leg)",
+        c.worst_leg + 1,
+        c.mm_per_um * 1e3,
+        c.deg_per_um
+    )?;
+    if c.near_singularity(NEAR_SINGULAR_MM_PER_UM) {
+        writeln!(
+            out,
+            "  WARNING: near a singularity: 1 µm of leg error moves the platform by {:.3} mm \
+             (more than {} mm per µm); nearby lengths may have no real pose",
+            c.mm_per_um, NEAR_SINGULAR_MM_PER_UM
+        )?;
+    }
+    Ok(())
 }
 
 /// How the count of modes ended, in words.
