@@ -6,15 +6,18 @@
 //! branch's stage-2 geometry (a 1-D scan per pose: given the geometry, the angle of a pose is
 //! determined).
 
-use nalgebra::DVector;
-use platform_model::{ClampedPair, HomeGeometry, Leg, Measurements, PairMeasurements, Quantity};
+use nalgebra::{DVector, Vector3};
+use platform_model::{
+    ClampedPair, HomeGeometry, Leg, LegSet, Measurements, PairMeasurements, Quantity,
+};
 use rayon::prelude::*;
 
 use crate::error::{SolveError, Warning};
 use crate::model::{LengthModel, PoseFit};
 use crate::stage1::{PairRoots, PairSolution, RootKind, Stage1Options, stage1_pair};
-use crate::stage2::{PairInvariants, Stage2Result, stage2_first_step, stage2_from};
+use crate::stage2::{PairInvariants, Stage2Result, stage2, stage2_global};
 
+use super::images::{Symmetries, nearest_variant, radial_choice_distance, radial_dual};
 use super::{BranchReport, Origin};
 
 /// Combinations of stage-1 candidates tried at most. Each pair (1,k) normally has the mirror pair
@@ -143,17 +146,6 @@ fn mirror_index(c: &[&PairSolution]) -> Vec<Option<usize>> {
         .collect()
 }
 
-/// The angles of a pair's candidate in the model's convention: the model turns a pair (p,k) about
-/// the axis from b_p towards b_k, stage 2 reads every pair clamping leg 1 as (1,k): a pair written
-/// (k,1) turns the other way.
-fn model_angles(pair: ClampedPair, c: &PairSolution) -> Vec<f64> {
-    if pair.first() == Leg::ONE {
-        c.angles.clone()
-    } else {
-        c.angles.iter().map(|t| -t).collect()
-    }
-}
-
 /// The angles of every pose of a pair fitted to a geometry: each pose's angle that fits best on
 /// its own (a scan of the whole turn).
 fn scanned_angles(pm: &PairMeasurements, g: &HomeGeometry, quantity: Quantity) -> Vec<f64> {
@@ -168,15 +160,15 @@ fn scanned_angles(pm: &PairMeasurements, g: &HomeGeometry, quantity: Quantity) -
 }
 
 /// The stage-1 candidate of a pair (either sign: the model turns the pair about the axis from its
-/// first clamped joint) that fits a geometry best, if the pair has candidates. The candidates are
-/// the angles of the data (exact when noise-free); a geometry a few mm off cannot tell their
-/// basins apart from wrong ones of the per-pose scan, but it tells the candidates apart.
+/// first clamped joint) that fits a geometry best, with its index, if the pair has candidates. The
+/// candidates are the angles of the data (exact when noise-free); a geometry a few mm off cannot
+/// tell their basins apart from wrong ones of the per-pose scan, but it tells the candidates apart.
 fn candidate_angles(
     pm: &PairMeasurements,
     g: &HomeGeometry,
     quantity: Quantity,
     candidates: &[&PairSolution],
-) -> Option<Vec<f64>> {
+) -> Option<(usize, Vec<f64>)> {
     let offsets = match quantity {
         Quantity::Length => None,
         Quantity::Reading => g.offsets.as_ref(),
@@ -194,20 +186,27 @@ fn candidate_angles(
     };
     candidates
         .iter()
-        .flat_map(|c| [1.0, -1.0].map(|sign| c.angles.iter().map(|t| sign * t).collect::<Vec<_>>()))
-        .map(|a| (cost(&a), a))
+        .enumerate()
+        .flat_map(|(i, c)| {
+            [1.0, -1.0].map(|sign| (i, c.angles.iter().map(|t| sign * t).collect::<Vec<_>>()))
+        })
+        .map(|(i, a)| (cost(&a), i, a))
         .min_by(|x, y| x.0.total_cmp(&y.0))
-        .map(|(_, a)| a)
+        .map(|(_, i, a)| (i, a))
 }
 
-/// The angles of a pair's poses on a geometry: its best stage-1 candidate, or the per-pose scan.
+/// The angles of a pair's poses on a geometry: its best stage-1 candidate (and its index), or the
+/// per-pose scan.
 fn fitted_angles(
     pm: &PairMeasurements,
     g: &HomeGeometry,
     quantity: Quantity,
     candidates: &[&PairSolution],
-) -> Vec<f64> {
-    candidate_angles(pm, g, quantity, candidates).unwrap_or_else(|| scanned_angles(pm, g, quantity))
+) -> (Option<usize>, Vec<f64>) {
+    match candidate_angles(pm, g, quantity, candidates) {
+        Some((i, a)) => (Some(i), a),
+        None => (None, scanned_angles(pm, g, quantity)),
+    }
 }
 
 /// Plane combinations (one real plane per pair (1,k) of readings) whose offsets agree across the
@@ -319,24 +318,40 @@ fn branch_choices(roots: &[&PairRoots], nominal: Option<[f64; 6]>) -> Vec<Vec<us
     out
 }
 
-/// Every retained combination of stage-1 candidates of the pairs (1,k) through stage 2.
+/// For each candidate of a pair, whether it represents its mirror class: the point reflection of
+/// leg k through b₁ (`(a_k, b_k) → (−a_k, −b_k)`) turns pair (1,k)'s axis around, so a stage-1
+/// candidate and its mirror give the same stage-2 solutions, up to that exact symmetry (method.md
+/// §4): one of each mirror pair is enough.
+fn representatives(c: &[&PairSolution]) -> Vec<bool> {
+    let mirrors = mirror_index(c);
+    (0..c.len())
+        .map(|i| mirrors[i].is_none_or(|m| m >= i))
+        .collect()
+}
+
+/// Every retained combination of stage-1 candidates of the pairs (1,k) through stage 2, solved
+/// globally ([`stage2_global`]: every exact solution whatever the nominal), and from the nominal's
+/// directions too (the start of the past, kept as a fall-back where the global search does not
+/// apply: coplanar axes); each distinct stage-2 solution gives the starts of
+/// [`solution_starts`].
 ///
-/// A branch and its complement (every pair's mirror choice flipped) are exact mirror images (X
-/// unchanged, Y negated): stage 2 of one, mirrored z → −z, is the other's, with the same residual,
-/// so only one of each pair is computed.
+/// Only one candidate of each mirror pair is combined ([`representatives`]): the other
+/// combinations are exact point reflections of these (method.md §4).
 fn enumerate(m: &Measurements, model: &LengthModel, nominal: &HomeGeometry, out: &mut Explored) {
     let leg_one: Vec<usize> = (0..m.pairs.len())
         .filter(|&i| m.pairs[i].pair.clamps_leg_one())
         .collect();
     let roots: Vec<&PairRoots> = leg_one.iter().map(|&i| &out.stage1[i]).collect();
     let candidates: Vec<Vec<&PairSolution>> = roots.iter().map(|r| r.candidates()).collect();
-    let mirrors: Vec<Vec<Option<usize>>> = candidates.iter().map(|c| mirror_index(c)).collect();
+    let keep: Vec<Vec<bool>> = candidates.iter().map(|c| representatives(c)).collect();
     let offsets = match m.quantity {
         Quantity::Length => None,
         Quantity::Reading => Some(nominal.offsets.unwrap_or([0.0; 6])),
     };
-    let mirrored_nominal = nominal.mirrored();
-    let choices = branch_choices(&roots, offsets);
+    let choices: Vec<Vec<usize>> = branch_choices(&roots, offsets)
+        .into_iter()
+        .filter(|choice| choice.iter().zip(&keep).all(|(&k, kp)| kp[k]))
+        .collect();
     let invariants = |choice: &[usize]| -> Vec<PairInvariants> {
         leg_one
             .iter()
@@ -345,90 +360,103 @@ fn enumerate(m: &Measurements, model: &LengthModel, nominal: &HomeGeometry, out:
             .filter_map(|((&i, c), &k)| PairInvariants::new(m.pairs[i].pair, c[k]))
             .collect()
     };
-    // a branch whose complement (every pair's mirror choice flipped) came earlier is that
-    // branch's mirror image: computed once
-    let complements: Vec<Option<usize>> = choices
-        .iter()
-        .enumerate()
-        .map(|(n, choice)| {
-            let comp: Option<Vec<usize>> =
-                choice.iter().zip(&mirrors).map(|(&k, mi)| mi[k]).collect();
-            comp.and_then(|comp| choices[..n].iter().position(|c| *c == comp))
-        })
-        .collect();
-    // pass 1: stage 2 of every branch (for readings, its first step at stage 1's offsets), the
-    // branches in parallel
-    let mut results: Vec<Option<Stage2Result>> = choices
+    // stage 2 of every branch, the branches in parallel: the global solutions and the one from
+    // the nominal's directions, duplicates merged
+    let results: Vec<Vec<Stage2Result>> = choices
         .par_iter()
-        .zip(&complements)
-        .map(|(choice, comp)| {
-            comp.is_none()
-                .then(|| stage2_first_step(&invariants(choice), nominal, &m.home, offsets))
+        .map(|choice| {
+            let inv = invariants(choice);
+            let mut sols = stage2_global(&inv, &m.home, offsets);
+            let from_nominal = stage2(&inv, nominal, &m.home, offsets);
+            if !sols.iter().any(|s| same_solution(s, &from_nominal)) {
+                sols.push(from_nominal);
+            }
+            sols
         })
         .collect();
-    // pass 2 (readings): the offsets freed, from each branch's first-step directions (freeing
-    // them on wrong branches too is cheaper than the stage-3 refinements their rougher starts
-    // would cost)
-    if offsets.is_some() {
-        choices
-            .par_iter()
-            .zip(results.par_iter_mut())
-            .for_each(|(choice, r)| {
-                if let Some(first) = r.as_ref() {
-                    *r = Some(stage2_from(&invariants(choice), first, &m.home, offsets));
-                }
-            });
-    }
+    let symmetric = Symmetries::of(m).radial;
+    let all_candidates: Vec<Vec<&PairSolution>> =
+        out.stage1.iter().map(|r| r.candidates()).collect();
     let mut branches: Vec<BranchReport> = Vec::new();
     let mut starts = Vec::new();
-    for (n, choice) in choices.into_iter().enumerate() {
-        let s2 = match complements[n] {
-            Some(c) => branches[c].stage2.mirrored(),
-            None => results[n].take().expect("computed in pass 1"),
-        };
-        // what stage 2 does not see (a₁, ρ₁) comes from the nominal, in the orientation of the
-        // stage-2 solution (its mirror image for a mirrored branch)
-        let fill = match s2.geometry(s2.nearest_choice(nominal), nominal) {
-            Some(g) if closer_to_mirror(&g, nominal, &mirrored_nominal) => &mirrored_nominal,
-            _ => nominal,
-        };
-        if let Some(g) = s2.geometry(s2.nearest_choice(fill), fill) {
-            let mut angles: Vec<Vec<f64>> = Vec::with_capacity(m.pairs.len());
-            for (i, pm) in m.pairs.iter().enumerate() {
-                angles.push(match leg_one.iter().position(|&l| l == i) {
-                    Some(k) => model_angles(pm.pair, candidates[k][choice[k]]),
-                    None => fitted_angles(pm, &g, m.quantity, &out.stage1[i].candidates()),
+    for (choice, sols) in choices.into_iter().zip(results) {
+        for s2 in sols {
+            for g in solution_starts(&s2, nominal, model.identified_legs(), symmetric) {
+                let mut used = Vec::with_capacity(leg_one.len());
+                let mut angles: Vec<Vec<f64>> = Vec::with_capacity(m.pairs.len());
+                for (i, pm) in m.pairs.iter().enumerate() {
+                    let (index, a) = fitted_angles(pm, &g, m.quantity, &all_candidates[i]);
+                    if pm.pair.clamps_leg_one() {
+                        used.push(index.unwrap_or(usize::MAX));
+                    }
+                    angles.push(a);
+                }
+                let origin = if used.iter().all(|&k| k != usize::MAX) {
+                    Origin::Branch(used)
+                } else {
+                    Origin::Branch(choice.clone())
+                };
+                starts.push(Start {
+                    origin,
+                    params: model.pack(&g, &angles),
+                    branch: Some(branches.len()),
                 });
             }
-            starts.push(Start {
-                origin: Origin::Branch(choice.clone()),
-                params: model.pack(&g, &angles),
-                branch: Some(branches.len()),
+            branches.push(BranchReport {
+                choice: choice.clone(),
+                stage2: s2,
+                refined_rms: f64::NAN,
             });
         }
-        branches.push(BranchReport {
-            choice,
-            stage2: s2,
-            refined_rms: f64::NAN,
-        });
     }
     out.branches = branches;
     out.starts = starts;
 }
 
-/// Whether a stage-2 geometry (legs 2..6) is nearer the mirror image of the nominal than the
-/// nominal itself.
-fn closer_to_mirror(g: &HomeGeometry, nominal: &HomeGeometry, mirrored: &HomeGeometry) -> bool {
-    let d = |n: &HomeGeometry| -> f64 {
-        (1..6)
-            .map(|j| {
-                (g.base[j] - n.base[j]).norm_squared()
-                    + (g.platform[j] - n.platform[j]).norm_squared()
-            })
-            .sum()
-    };
-    d(mirrored) < d(nominal)
+/// Two stage-2 solutions are the same when their directions agree up to the sign of each (the
+/// point reflection of a leg) and the mirror (1 − |cos| below 1e-8, about 0.01°).
+fn same_solution(a: &Stage2Result, b: &Stage2Result) -> bool {
+    [1.0, -1.0].iter().any(|&mz| {
+        (1..6).all(|j| {
+            let v = Vector3::new(b.directions[j].x, b.directions[j].y, mz * b.directions[j].z);
+            1.0 - a.directions[j].dot(&v).abs() < 1e-8
+        })
+    })
 }
+
+/// The starts of one stage-2 solution: its variant nearest the nominal ([`nearest_variant`]:
+/// radial roots, point reflections and the mirror chosen on frame-invariant quantities), and —
+/// when those variants are not exact images of each other (`symmetric` false: some pair turns
+/// about an axis off b₁) — also the variants with the other radial root of one leg whose two
+/// roots the nominal does not clearly tell apart. What stage 2 does not see (a₁, ρ₁) is the
+/// nominal's.
+fn solution_starts(
+    s2: &Stage2Result,
+    nominal: &HomeGeometry,
+    identified: LegSet,
+    symmetric: bool,
+) -> Vec<HomeGeometry> {
+    let g0 = s2.geometry_or_fill(nominal);
+    let (g, _) = nearest_variant(&g0, nominal, identified, true);
+    let mut out = vec![g];
+    if !symmetric {
+        for leg in LegSet::ALL.iter().filter(|l| *l != Leg::ONE) {
+            let (kept, other) = radial_choice_distance(&g, nominal, leg);
+            if other.sqrt() - kept.sqrt() < AMBIGUOUS_RADIAL_MM {
+                let mut d = radial_dual(&g, LegSet::of(&[leg]));
+                d.base[0] = g.base[0];
+                out.push(d);
+            }
+        }
+    }
+    out
+}
+
+/// The two radial roots of a leg are not told apart by the nominal when their lengths'
+/// distances to the nominal's differ by less than this (mm): both become starts when they are not
+/// exact images of each other. 100 mm is twice the largest point error of a nominal 30 mm off per
+/// coordinate (√3 · 30 ≈ 52 mm).
+const AMBIGUOUS_RADIAL_MM: f64 = 100.0;
 
 /// The starts that always run: the nominal geometry with each pair's angles fitted to it — its
 /// best stage-1 candidate, and (when it differs) the per-pose scan.
@@ -452,7 +480,7 @@ pub(super) fn nominal_starts(
                 .iter()
                 .find(|r| r.pair == pm.pair)
                 .and_then(|r| candidate_angles(pm, nominal, m.quantity, &r.candidates()))
-                .unwrap_or_else(|| scan.clone())
+                .map_or_else(|| scan.clone(), |(_, a)| a)
         })
         .collect();
     let start = |angles: &[Vec<f64>]| Start {

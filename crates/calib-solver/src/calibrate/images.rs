@@ -144,42 +144,193 @@ pub(super) fn max_diff(a: &HomeGeometry, b: &HomeGeometry, identified: LegSet) -
 pub(super) struct Variant {
     pub mirror: bool,
     pub radial: LegSet,
+    /// Legs reflected through b₁ (their pair's angles negated).
+    pub reflected: LegSet,
 }
 
-/// The member of a solution's symmetry class nearest the nominal: per leg the radial variant
-/// nearer the nominal, and the mirror choice with the smaller total distance.
+/// The point reflection of the legs in `legs` through b₁, `(a_j, b_j) → (−a_j, −b_j)`, the result
+/// expressed in its home frame again (b₂ on +x, b₃ in the xy-plane with y > 0: a rotation of
+/// every point, a₁ included); `None` if b₂ and b₃ are degenerate.
+///
+/// With every rotation axis through b₁ it is an exact symmetry: `L² = |a|² + |b|² − 2aᵀRb` and
+/// `(−a)ᵀR(−b) = aᵀRb`, the axis of pair (1,j) turning around (its angles negated, [`reflect`]).
+/// Reflecting every leg is the mirror composed with a rotation.
+pub fn point_reflection(g: &HomeGeometry, legs: LegSet) -> Option<HomeGeometry> {
+    let mut out = *g;
+    for leg in legs.iter().filter(|l| *l != Leg::ONE) {
+        let j = leg.index();
+        out.base[j] = -g.base[j];
+        out.platform[j] = -g.platform[j];
+    }
+    let frame =
+        platform_model::HomeFrame::from_points(&Vector3::zeros(), &out.platform[1], &out.platform[2])
+            .ok()?;
+    for j in 0..6 {
+        out.base[j] = frame.to_home(&out.base[j]);
+        out.platform[j] = frame.to_home(&out.platform[j]);
+    }
+    out.platform[0] = Vector3::zeros();
+    out.platform[1].y = 0.0;
+    out.platform[1].z = 0.0;
+    out.platform[2].z = 0.0;
+    Some(out)
+}
+
+/// The angles after the point reflection of `legs`: a pair whose axis leg (the clamped leg other
+/// than 1) is reflected turns the other way.
+pub(super) fn reflect_angles(
+    angles: &[Vec<f64>],
+    pairs: &[platform_model::ClampedPair],
+    legs: LegSet,
+) -> Vec<Vec<f64>> {
+    angles
+        .iter()
+        .zip(pairs)
+        .map(|(a, p)| {
+            let axis = p.legs().into_iter().find(|l| *l != Leg::ONE);
+            if axis.is_some_and(|l| legs.contains(l)) {
+                a.iter().map(|t| -t).collect()
+            } else {
+                a.clone()
+            }
+        })
+        .collect()
+}
+
+/// A geometry and its pose angles mapped to a variant (point reflections, then radial duals, then
+/// the mirror); `None` if the reflection is degenerate.
+pub(super) fn apply_variant(
+    g: &HomeGeometry,
+    angles: &[Vec<f64>],
+    pairs: &[platform_model::ClampedPair],
+    v: Variant,
+) -> Option<(HomeGeometry, Vec<Vec<f64>>)> {
+    let (r, a) = if v.reflected.is_empty() {
+        (*g, angles.to_vec())
+    } else {
+        (
+            point_reflection(g, v.reflected)?,
+            reflect_angles(angles, pairs, v.reflected),
+        )
+    };
+    Some(image(&r, &a, v.mirror, v.radial))
+}
+
+/// The member of a solution's symmetry class nearest the nominal (with `symmetric` false only the
+/// mirror is chosen). Each choice is made on quantities that do not depend on the frame, since
+/// the nominal's own home frame may be far off (a b₂ 50 mm off on a platform whose b₁b₂ is 40 mm
+/// long turns it by tens of degrees):
+///
+/// 1. per leg the radial root whose lengths `(|a_j|, |b_j|)` are nearer the nominal's;
+/// 2. the point reflections (legs 3..6; reflecting leg 2 too is the mirror) whose Gram matrix of
+///    the points a₂..a₆, b₂..b₆ is nearest the nominal's (a reflection of leg j flips the sign of
+///    every product with its two points);
+/// 3. the mirror by the distance after rigid alignment.
 pub(super) fn canonical(
     g: &HomeGeometry,
     nominal: &HomeGeometry,
     identified: LegSet,
     symmetric: Symmetries,
 ) -> (HomeGeometry, Variant) {
-    let mut best: Option<(f64, HomeGeometry, Variant)> = None;
-    for mirror in [false, true] {
-        let base = if mirror { g.mirrored() } else { *g };
-        let mut radial = LegSet::EMPTY;
-        if symmetric.radial {
-            let dual = radial_dual(&base, LegSet::ALL);
-            for leg in dual_legs().iter() {
-                let j = leg.index();
-                let d0 = (base.base[j] - nominal.base[j]).norm_squared()
-                    + (base.platform[j] - nominal.platform[j]).norm_squared();
-                let d1 = (dual.base[j] - nominal.base[j]).norm_squared()
-                    + (dual.platform[j] - nominal.platform[j]).norm_squared();
-                if d1 < d0 {
-                    radial.insert(leg);
-                }
+    nearest_variant(g, nominal, identified, symmetric.radial)
+}
+
+/// [`canonical`], the reflections and radial duals chosen when `duals_and_reflections`.
+pub(super) fn nearest_variant(
+    g: &HomeGeometry,
+    nominal: &HomeGeometry,
+    identified: LegSet,
+    duals_and_reflections: bool,
+) -> (HomeGeometry, Variant) {
+    let mut radial = LegSet::EMPTY;
+    let mut reflected = LegSet::EMPTY;
+    let mut x = *g;
+    if duals_and_reflections {
+        for leg in dual_legs().iter() {
+            let (kept, dual) = radial_choice_distance(&x, nominal, leg);
+            if dual < kept {
+                radial.insert(leg);
             }
         }
-        let c = radial_dual(&base, radial);
-        // Only the root-sum-square is used: copied offsets add zero to it.
-        let d = distances(&c, nominal, identified, LegSet::ALL).0;
-        if best.as_ref().is_none_or(|b| d < b.0) {
-            best = Some((d, c, Variant { mirror, radial }));
+        x = radial_dual(&x, radial);
+        reflected = nearest_reflections(&x, nominal);
+    }
+    // (with no leg reflected this only turns the geometry into its home frame: stage 3 may end
+    // with x₂ < 0 or y₃ < 0, the home frame turned by π, when the nominal's own is that far off)
+    let framed = point_reflection(&x, reflected).unwrap_or(x);
+    let identity = Variant {
+        mirror: false,
+        radial,
+        reflected,
+    };
+    let mirrored = framed.mirrored();
+    // Only the root-sum-square is used: copied offsets add zero to it.
+    let d0 = distances(&framed, nominal, identified, LegSet::ALL).0;
+    let d1 = distances(&mirrored, nominal, identified, LegSet::ALL).0;
+    if d1 < d0 {
+        (
+            mirrored,
+            Variant {
+                mirror: true,
+                ..identity
+            },
+        )
+    } else {
+        (framed, identity)
+    }
+}
+
+/// For one leg, how far its lengths `(|a_j|, |b_j|)` are from the nominal's as they are and after
+/// the radial dual (which swaps them): `(as is, dual)`, mm² (frame-invariant).
+pub(super) fn radial_choice_distance(
+    g: &HomeGeometry,
+    nominal: &HomeGeometry,
+    leg: Leg,
+) -> (f64, f64) {
+    let j = leg.index();
+    let (na, nb) = (nominal.base[j].norm(), nominal.platform[j].norm());
+    let (a, b) = (g.base[j].norm(), g.platform[j].norm());
+    (
+        (a - na).powi(2) + (b - nb).powi(2),
+        (b - na).powi(2) + (a - nb).powi(2),
+    )
+}
+
+/// The legs (among 3..6) whose point reflection brings the Gram matrix of a₂..a₆, b₂..b₆ nearest
+/// the nominal's.
+fn nearest_reflections(g: &HomeGeometry, nominal: &HomeGeometry) -> LegSet {
+    let points = |h: &HomeGeometry| -> [(usize, Vector3<f64>); 10] {
+        std::array::from_fn(|i| {
+            let j = 1 + i % 5;
+            (j, if i < 5 { h.platform[j] } else { h.base[j] })
+        })
+    };
+    let (p, q) = (points(g), points(nominal));
+    let mut best = (f64::INFINITY, 0u32);
+    for mask in 0u32..16 {
+        // bit m: leg m + 3 (index m + 2)
+        let sign = |j: usize| {
+            if j >= 2 && mask >> (j - 2) & 1 == 1 {
+                -1.0
+            } else {
+                1.0
+            }
+        };
+        let mut cost = 0.0;
+        for a in 0..10 {
+            for b in a + 1..10 {
+                let gp = sign(p[a].0) * sign(p[b].0) * p[a].1.dot(&p[b].1);
+                cost += (gp - q[a].1.dot(&q[b].1)).powi(2);
+            }
+        }
+        if cost < best.0 {
+            best = (cost, mask);
         }
     }
-    let (_, c, v) = best.expect("two options were tried");
-    (c, v)
+    (0..4)
+        .filter(|m| best.1 >> m & 1 == 1)
+        .map(|m| Leg::ALL[m + 2])
+        .collect()
 }
 
 /// Every exact image of every solution (mirror and radial duals), except images that coincide with

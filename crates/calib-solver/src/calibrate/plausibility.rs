@@ -52,7 +52,18 @@ pub(super) fn check(
     let home: Vec<f64> = (0..6).map(|j| length(j, m.home[j])).collect();
     let (measured, designed) = (median(home.clone()), median(design.to_vec()));
     let ratio = measured / designed;
-    if !on_scale(ratio) {
+    // a nominal within ±e per coordinate moves each of a leg's two points by up to √3·e, so its
+    // home length by up to 2√3·e (and its offset by e more with readings): within that, a value is
+    // this robot's however far its ratio is from 1
+    let within_error = |l: f64, nominal: f64| {
+        let e = opts.nominal_error_mm;
+        let margin = match m.quantity {
+            Quantity::Length => 2.0 * 3f64.sqrt() * e,
+            Quantity::Reading => (2.0 * 3f64.sqrt() + 1.0) * e,
+        };
+        (l - nominal).abs() <= margin
+    };
+    if !on_scale(ratio) && !within_error(measured, designed) {
         // values that behave like lengths in another unit: positive, and every pose's value within
         // a factor 2 of its leg's home value (readings are lengths less offsets of the order of
         // the lengths, so near zero and changing by far more than a factor 2)
@@ -86,7 +97,7 @@ pub(super) fn check(
     }
     for leg in Leg::ALL {
         let j = leg.index();
-        if !on_scale(home[j] / design[j]) {
+        if !on_scale(home[j] / design[j]) && !within_error(home[j], design[j]) {
             return Err(SolveError::ImplausibleHome {
                 leg,
                 measured_mm: home[j],

@@ -8,7 +8,7 @@ use crate::model::LengthModel;
 use crate::stage3::{Refinement, Stage3Options, refine};
 
 use super::branches::Explored;
-use super::images::{Symmetries, canonical, distances, max_diff, negate};
+use super::images::{Symmetries, canonical, distances, max_diff, negate, reflect_angles};
 use super::{Candidate, CandidateId, Origin};
 
 /// The same solution reached from two starts is kept from the earlier start (branches come
@@ -94,6 +94,7 @@ pub(super) fn refine_starts(
         }
         let (g, angles) = model.unpack(&r.params, nominal);
         let (g, variant) = canonical(&g, nominal, identified, symmetric);
+        let angles = reflect_angles(&angles, model.pairs(), variant.reflected);
         let angles = if variant.mirror {
             negate(&angles)
         } else {

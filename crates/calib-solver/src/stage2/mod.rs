@@ -27,6 +27,8 @@ use platform_model::{ClampedPair, HomeGeometry, Leg};
 
 use crate::stage1::PairSolution;
 
+mod search;
+
 /// One pair's stage-1 invariants, as stage 2 consumes them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PairInvariants {
@@ -163,7 +165,7 @@ fn solve_z(rows: &[Vector4<f64>], rhs: &[f64], inv: &Matrix4<f64>) -> Vector4<f6
     inv * atb
 }
 
-struct System<'a> {
+pub(super) struct System<'a> {
     pairs: &'a [PairInvariants],
     /// For readings, the reference of δ (the offsets are `reference + δ`), or `None` for lengths.
     offsets: Option<[f64; 6]>,
@@ -204,6 +206,44 @@ impl System<'_> {
             }
         }
         out
+    }
+
+    /// The sum of squared residuals of leg j's rows at directions v (with u_j, and ρ_j when
+    /// estimated, at their least-squares values); 0 without rows.
+    pub(super) fn leg_cost(&self, v: &[Vector3<f64>; 6], j: usize) -> f64 {
+        let rw = self.rows(v, j);
+        let Some((_, z)) = self.solve(&rw) else {
+            return 0.0;
+        };
+        let (rows, rhs) = rw.slices();
+        rows.iter().zip(rhs).map(|(r, y)| (y - r.dot(&z)).powi(2)).sum()
+    }
+
+    /// The residual rows of leg j at directions v (after its least-squares u_j), appended to
+    /// `out`.
+    pub(super) fn leg_residuals(&self, v: &[Vector3<f64>; 6], j: usize, out: &mut Vec<f64>) {
+        let rw = self.rows(v, j);
+        if let Some((_, z)) = self.solve(&rw) {
+            let (rows, rhs) = rw.slices();
+            out.extend(rows.iter().zip(rhs).map(|(r, y)| y - r.dot(&z)));
+        }
+    }
+
+    /// The pairs.
+    pub(super) fn pairs(&self) -> &[PairInvariants] {
+        self.pairs
+    }
+
+    /// The value of X_j^k at the reference offsets (for readings).
+    pub(super) fn x_value(&self, pair: &PairInvariants, column: usize) -> f64 {
+        let j = pair.free[column].index();
+        pair.x[column] + self.offsets.map_or(0.0, |o| o[j]) * pair.dx[column]
+    }
+
+    /// The value of Y_j^k at the reference offsets (for readings).
+    pub(super) fn y_value(&self, pair: &PairInvariants, column: usize) -> f64 {
+        let j = pair.free[column].index();
+        pair.y[column] + self.offsets.map_or(0.0, |o| o[j]) * pair.dy[column]
     }
 
     /// `(AᵀA)⁻¹` and the least-squares `(u, δ)` of leg j's rows; `None` without rows.
@@ -380,26 +420,31 @@ fn minimise<'a>(sys: System<'a>, start: [f64; 7]) -> (Problem<'a>, usize, f64) {
     (problem, report.number_of_evaluations, norm)
 }
 
-/// For readings, each leg's offset averaged over the stage-1 fits of the pairs that leave it free
-/// (the reference offset where no pair carries one); `None` for lengths or when no pair carries
-/// offsets.
+/// For readings, each leg's offset from the stage-1 fits of the pairs that leave it free: their
+/// median (the reference offset where no pair carries one); `None` for lengths or when no pair
+/// carries offsets.
+///
+/// The median, not the mean: one pair determines its offsets poorly (offsets.md §3), and on a
+/// short axis (b₁ b₂ a few cm apart) a micrometre of noise can put one pair's offsets metres off
+/// while its angles stay within a degree; with three pairs or more per leg the median ignores it.
 fn stage1_offsets(pairs: &[PairInvariants], reference: Option<[f64; 6]>) -> Option<[f64; 6]> {
     let reference = reference?;
-    let (mut sum, mut n) = ([0.0; 6], [0usize; 6]);
+    let mut values: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::new());
     for p in pairs {
-        for (c, leg) in p.free.iter().enumerate() {
-            if let Some(o) = p.offsets {
-                sum[leg.index()] += o[c];
-                n[leg.index()] += 1;
+        if let Some(o) = p.offsets {
+            for (c, leg) in p.free.iter().enumerate() {
+                values[leg.index()].push(o[c]);
             }
         }
     }
-    n.iter().any(|&k| k > 0).then(|| {
+    values.iter().any(|v| !v.is_empty()).then(|| {
         std::array::from_fn(|j| {
-            if n[j] > 0 {
-                sum[j] / n[j] as f64
-            } else {
-                reference[j]
+            let v = &mut values[j].clone();
+            v.sort_by(f64::total_cmp);
+            match v.len() {
+                0 => reference[j],
+                n if n % 2 == 1 => v[n / 2],
+                n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
             }
         })
     })
@@ -466,14 +511,42 @@ pub fn stage2(
     offsets: Option<[f64; 6]>,
 ) -> Stage2Result {
     let first = stage2_first_step(pairs, nominal, home, offsets);
-    match (stage1_offsets(pairs, offsets), offsets) {
-        (Some(_), Some(_)) => stage2_from(pairs, &first, home, offsets),
-        _ => first,
+    second_step(pairs, first, home, offsets)
+}
+
+/// An offset freed by the second step of stage 2 that moves further than this from where the
+/// first step held it (mm) has run off along a direction the invariants barely see (a poorly
+/// determined pair): the first step's result is kept. The first step holds the median of the
+/// pairs' stage-1 offsets, within about 10 mm of the truth at 1 µm noise and 100 mm at 10 µm
+/// (offsets.md §3); 300 mm is well beyond either.
+const OFFSET_RUNAWAY_MM: f64 = 300.0;
+
+/// The second step of stage 2 for readings (the offsets freed from the first step's directions),
+/// unless it runs away ([`OFFSET_RUNAWAY_MM`]) or loses real radial roots; lengths: `first`.
+fn second_step(
+    pairs: &[PairInvariants],
+    first: Stage2Result,
+    home: &[f64; 6],
+    offsets: Option<[f64; 6]>,
+) -> Stage2Result {
+    if stage1_offsets(pairs, offsets).is_none() || offsets.is_none() {
+        return first;
+    }
+    let second = stage2_from(pairs, &first, home, offsets);
+    let real = |r: &Stage2Result| r.radii.iter().skip(1).filter(|x| x.is_some()).count();
+    let ran_away = match (first.offsets, second.offsets) {
+        (Some(a), Some(b)) => (1..6).any(|j| !((a[j] - b[j]).abs() <= OFFSET_RUNAWAY_MM)),
+        _ => true,
+    };
+    if ran_away || real(&second) < real(&first) {
+        first
+    } else {
+        second
     }
 }
 
 /// The first step of [`stage2`]: for readings, the directions with the offsets held at stage 1's
-/// (leg by leg, the mean over the pairs that leave the leg free; the result carries them); for
+/// (leg by leg, the median over the pairs that leave the leg free; the result carries them); for
 /// lengths (or without stage-1 offsets) the whole of stage 2.
 pub fn stage2_first_step(
     pairs: &[PairInvariants],
@@ -481,7 +554,16 @@ pub fn stage2_first_step(
     home: &[f64; 6],
     offsets: Option<[f64; 6]>,
 ) -> Stage2Result {
-    let start = nominal_start(nominal);
+    first_step_from(pairs, nominal_start(nominal), home, offsets)
+}
+
+/// [`stage2_first_step`] from the 7 direction parameters `start`.
+fn first_step_from(
+    pairs: &[PairInvariants],
+    start: [f64; 7],
+    home: &[f64; 6],
+    offsets: Option<[f64; 6]>,
+) -> Stage2Result {
     let system = match (stage1_offsets(pairs, offsets), offsets) {
         (Some(prior), Some(_)) => System {
             pairs,
@@ -515,6 +597,64 @@ pub fn stage2_from(
         params_from_dirs(&from.directions),
     );
     finish(&problem, from.evaluations + evaluations, home)
+}
+
+/// Stage 2 (both steps for readings) from the platform directions `directions` (index 0 unused)
+/// instead of the nominal's.
+pub fn stage2_from_directions(
+    pairs: &[PairInvariants],
+    directions: &[Vector3<f64>; 6],
+    home: &[f64; 6],
+    offsets: Option<[f64; 6]>,
+) -> Stage2Result {
+    let first = first_step_from(pairs, params_from_dirs(directions), home, offsets);
+    second_step(pairs, first, home, offsets)
+}
+
+/// Stage 2 without a nominal: every start of the global search over the pair axes ([`search`]),
+/// each polished by the variable projection of [`stage2_from_directions`], distinct results (up to
+/// the mirror and the sign of each direction) best first. Empty when the search does not apply
+/// (fewer than 3 or more than 5 pairs (1,k)).
+pub fn stage2_global(
+    pairs: &[PairInvariants],
+    home: &[f64; 6],
+    offsets: Option<[f64; 6]>,
+) -> Vec<Stage2Result> {
+    let prior = stage1_offsets(pairs, offsets).or(offsets);
+    let system = System {
+        pairs,
+        offsets: prior,
+        estimate_offsets: false,
+    };
+    let mut out: Vec<Stage2Result> = Vec::new();
+    for start in search::starts(&system) {
+        let Some(dirs) = search::to_home_frame(&start) else {
+            continue;
+        };
+        let r = stage2_from_directions(pairs, &dirs, home, offsets);
+        if !r.rms.is_finite() || out.iter().any(|o| same_directions(o, &r)) {
+            continue;
+        }
+        out.push(r);
+    }
+    out.sort_by(|a, b| a.rms.total_cmp(&b.rms));
+    out
+}
+
+/// Whether two stage-2 results have the same platform directions up to the sign of each (the point
+/// reflection of a leg) and the mirror z → −z.
+fn same_directions(a: &Stage2Result, b: &Stage2Result) -> bool {
+    /// 1 − |cos| below this: the same direction (1e-8 is about 0.01° apart).
+    const SAME: f64 = 1e-8;
+    [false, true].iter().any(|&mirror| {
+        (1..6).all(|j| {
+            let mut v = b.directions[j];
+            if mirror {
+                v.z = -v.z;
+            }
+            1.0 - a.directions[j].dot(&v).abs() < SAME
+        })
+    })
 }
 
 /// The result at the optimum of `problem`.
@@ -572,6 +712,20 @@ impl Stage2Result {
         g.platform[1].z = 0.0;
         g.platform[2].z = 0.0;
         Some(g)
+    }
+
+    /// [`Stage2Result::geometry`] with the first root of every leg, except that a leg whose home
+    /// equation has no real root (noisy invariants) takes `fill`'s |b_j| along its direction: a
+    /// start for stage 3 rather than none.
+    pub fn geometry_or_fill(&self, fill: &HomeGeometry) -> HomeGeometry {
+        let mut r = self.clone();
+        for j in 1..6 {
+            if r.radii[j].is_none() {
+                let n = fill.platform[j].norm();
+                r.radii[j] = Some([n, n]);
+            }
+        }
+        r.geometry([0; 6], fill).expect("every root is set")
     }
 
     /// The mirror image `z → −z` of this result: the exact stage-2 solution of the invariants
