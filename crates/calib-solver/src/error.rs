@@ -4,6 +4,7 @@ use bezoutian::BezoutianError;
 use platform_model::{ClampedPair, Leg, ModelError, Num};
 
 use crate::diagnosis::Suspect;
+use serde::Serialize;
 use thiserror::Error;
 
 /// Why a calibration could not be carried out.
@@ -83,7 +84,7 @@ pub enum SolveError {
         "no candidate calibration: the best fit leaves an RMS residual of {} mm (limit {} mm{}): {}{}{}",
         Num(*.rms), Num(*.limit),
         if .sigma_given.is_some() { ", ten times the σ given" } else { "" },
-        if .sigma_given.is_some() { "the noise is far larger than stated, or the data are not those of this robot under the clamped-pair protocol" } else { "the data are not those of this robot under the clamped-pair protocol, or the noise is far too large" },
+        blame(*.search, .sigma_given.is_some(), *.nominal_error_mm),
         suspects_suffix(.suspects), warnings_suffix(.warnings)
     )]
     NoFit {
@@ -93,6 +94,11 @@ pub enum SolveError {
         limit: f64,
         /// The σ given (mm), if one was: the limit is then 10σ.
         sigma_given: Option<f64>,
+        /// Whether the starts covered every configuration (then the data are to blame) or came
+        /// from the nominal alone (then the search may be).
+        search: Search,
+        /// The nominal's stated error (mm per coordinate) the search assumed.
+        nominal_error_mm: f64,
         /// The readings the best fit agrees with least, worst first.
         suspects: Vec<Suspect>,
         /// What went wrong on the way, if anything.
@@ -222,6 +228,32 @@ pub enum SolveError {
     /// The nominal geometry cannot serve as a start.
     #[error("nominal geometry: {0}")]
     Nominal(#[source] ModelError),
+}
+
+/// Where the starts of stage 3 came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Search {
+    /// Stages 1–2 solved globally (every exact solution of the pairs' invariants, whatever the
+    /// nominal, docs/method.md §3): a fit that leaves too large a residual says the data are wrong.
+    Global,
+    /// The starts came from the nominal alone (stages 1–2 did not apply, or found no start): an
+    /// exact fit far from the nominal can be missed, so the search may be to blame.
+    #[default]
+    FromNominal,
+}
+
+/// Whom a residual that is too large blames.
+fn blame(search: Search, sigma_given: bool, nominal_error_mm: f64) -> String {
+    match (search, sigma_given) {
+        (Search::Global, true) => "the noise is far larger than stated, or the data are not those of this robot under the clamped-pair protocol".into(),
+        (Search::Global, false) => "the data are not those of this robot under the clamped-pair protocol, or the noise is far too large".into(),
+        (Search::FromNominal, _) => format!(
+            "no start reached an exact fit, and the starts came from the nominal alone (stages 1-2 need three pairs clamping leg 1, four with readings): the nominal may be too far (±{} mm per coordinate is assumed, --nominal-error), or the data are not those of this robot under the clamped-pair protocol{}",
+            Num(nominal_error_mm),
+            if sigma_given { ", or the noise is far larger than stated" } else { ", or the noise is far too large" }
+        ),
+    }
 }
 
 fn list(s: &[Suspect]) -> String {

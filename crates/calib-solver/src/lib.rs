@@ -102,5 +102,5 @@ pub use calibrate::{
     Alternative, BranchReport, Calibration, CalibrationOptions, Candidate, CandidateId, Origin,
     calibrate, calibrate_unchecked, image, radial_dual, validate_pair_set, validate_pairs,
 };
-pub use error::{Degeneracy, PlanError, SolveError, Warning};
+pub use error::{Degeneracy, PlanError, Search, SolveError, Warning};
 pub use plan::{PairPlan, Plan, PlanOptions, exact_measurements, plan};

@@ -12,7 +12,7 @@ use platform_model::{
 };
 use rayon::prelude::*;
 
-use crate::error::{SolveError, Warning};
+use crate::error::{Search, SolveError, Warning};
 use crate::model::{LengthModel, PoseFit};
 use crate::stage1::{PairRoots, PairSolution, RootKind, Stage1Options, stage1_pair};
 use crate::stage2::{PairInvariants, Stage2Result, stage2, stage2_global};
@@ -50,7 +50,10 @@ pub(super) struct Explored {
     /// Time spent in stage 1 (every pair) and in stage 2 (every branch).
     pub stage1_time: std::time::Duration,
     pub stage2_time: std::time::Duration,
+    /// Whether stage 2 was solved globally on some branch (otherwise only the nominal starts).
+    pub search: Search,
 }
+
 
 /// Whether the pairs that clamp leg 1 determine stage 2: at least as many invariant equations
 /// (8 per pair) as unknowns (7 directions, and u_j — with ρ_j for readings — for legs 2..6),
@@ -362,18 +365,23 @@ fn enumerate(m: &Measurements, model: &LengthModel, nominal: &HomeGeometry, out:
     };
     // stage 2 of every branch, the branches in parallel: the global solutions and the one from
     // the nominal's directions, duplicates merged
-    let results: Vec<Vec<Stage2Result>> = choices
+    let results: Vec<(Vec<Stage2Result>, bool)> = choices
         .par_iter()
         .map(|choice| {
             let inv = invariants(choice);
             let mut sols = stage2_global(&inv, &m.home, offsets);
+            let global = !sols.is_empty();
             let from_nominal = stage2(&inv, nominal, &m.home, offsets);
             if !sols.iter().any(|s| same_solution(s, &from_nominal)) {
                 sols.push(from_nominal);
             }
-            sols
+            (sols, global)
         })
         .collect();
+    if results.iter().any(|r| r.1) {
+        out.search = Search::Global;
+    }
+    let results: Vec<Vec<Stage2Result>> = results.into_iter().map(|r| r.0).collect();
     let symmetric = Symmetries::of(m).radial;
     let all_candidates: Vec<Vec<&PairSolution>> =
         out.stage1.iter().map(|r| r.candidates()).collect();

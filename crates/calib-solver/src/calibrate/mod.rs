@@ -27,9 +27,9 @@ use nalgebra::DVector;
 use platform_model::{Geometry, HomeGeometry, Leg, LegSet, Measurements, Quantity};
 use serde::Serialize;
 
-use crate::diagnosis::{Diagnosis, DiagnosisOptions, SigmaSource, Suspect, diagnose};
+use crate::diagnosis::{Diagnosis, DiagnosisOptions, Suspect};
 use crate::error::{SolveError, Warning};
-use crate::frames::{aligned_point_distances, to_user_frames};
+use crate::frames::to_user_frames;
 use crate::model::LengthModel;
 use crate::stage1::{PairRoots, Stage1Options};
 use crate::stage2::Stage2Result;
@@ -454,18 +454,19 @@ fn fit(
     let nominal_starts = branches::nominal_starts(m, &model, &nominal_h, &explored.stage1);
     explored.starts.extend(nominal_starts);
 
-    // phase 2: stage 3 from every distinct start; the distinct solutions
+    // phase 2: stage 3 from every distinct start; the distinct solutions and their covariances
     let t3 = Instant::now();
     let symmetric = images::Symmetries::of(m);
+    let stage3 = Stage3Options {
+        stall_above_rms: usability::stall_limit(opts),
+        ..opts.stage3
+    };
     let solutions = refinement::refine_starts(
         &model,
         &nominal_h,
         &mut explored,
         symmetric,
-        &Stage3Options {
-            stall_above_rms: usability::stall_limit(opts),
-            ..opts.stage3
-        },
+        &stage3,
         opts.dedup_mm,
     );
     if solutions.is_empty() {
@@ -475,95 +476,26 @@ fn fit(
         .iter()
         .map(|c| (c.id, Covariance::at(&model, &c.params)))
         .collect();
-
     let stage3_time = t3.elapsed();
 
-    // phase 3: the exact symmetric images
+    // phases 3–4: the exact symmetric images, and the ranking of every candidate
     let t4 = Instant::now();
     let mut candidates = solutions;
     if opts.symmetric_images {
         let imgs = images::symmetric_images(&model, &nominal_h, &candidates, symmetric, opts);
         candidates.extend(imgs);
     }
-
-    // phase 4: ranking
     ranking::rank(&mut candidates, &model, opts);
 
     // phase 5: is the best a usable calibration of these data?
-    let (sigma, sigma_estimated) = usability::sigma(&candidates[0], &model, opts);
-    let best_cov = if candidates[0].is_image() {
-        // an image's covariance is its source's mapped through the symmetry: compute it directly
-        Covariance::at(&model, &candidates[0].params)
-    } else {
-        covariances
-            .iter()
-            .find(|(id, _)| *id == candidates[0].id)
-            .expect("every distinct solution has a covariance")
-            .1
-            .clone()
-    };
-    let source = if sigma_estimated {
-        SigmaSource::Estimated
-    } else {
-        SigmaSource::Given
-    };
-    let diagnosis = diagnose(
+    let verdict = usability::assess(
+        &candidates,
+        &covariances,
         &model,
-        &candidates[0].params,
-        &best_cov,
-        sigma,
-        source,
-        &opts.diagnosis,
-    );
-    /// Condition numbers of the information matrix above this are warned about: a well-planned
-    /// session has 1e5..1e8, a nearly degenerate one (two legs alike, poses too close) 1e12 and
-    /// more, where some combination of parameters is determined only to millimetres even
-    /// noise-free.
-    const ILL_CONDITIONED: f64 = 1e12;
-    if best_cov.condition > ILL_CONDITIONED {
-        warnings.push(Warning::IllConditioned {
-            condition: best_cov.condition,
-        });
-    }
-    let nearest_alternative = nearest_alternative(&candidates, model.identified_legs());
-    if let Some(alt) = nearest_alternative {
-        let close = 3.0 * 3f64.sqrt() * opts.nominal_error_mm;
-        if alt.rms_distance_to_nominal < close {
-            warnings.push(Warning::CloseAlternative {
-                position: alt.position,
-                distance_mm: alt.rms_distance_to_nominal,
-                best_mm: candidates[0].rms_distance_to_nominal,
-                nominal_error_mm: opts.nominal_error_mm,
-            });
-        }
-    }
-    // plausibility warnings that stop short of a refusal (the limits of `usability::verdict` are
-    // ten times the nominal's stated error, and `max_std_mm`)
-    let nominal_point = 3f64.sqrt() * opts.nominal_error_mm;
-    if candidates[0].rms_distance_to_nominal > 3.0 * nominal_point {
-        warnings.push(Warning::FarFromNominal {
-            distance_mm: candidates[0].rms_distance_to_nominal,
-            nominal_error_mm: opts.nominal_error_mm,
-        });
-    }
-    let predicted = usability::predicted_error(&best_cov, &model, sigma);
-    if predicted >= nominal_point {
-        warnings.push(Warning::NoBetterThanNominal {
-            predicted_mm: predicted,
-            nominal_point_mm: nominal_point,
-            nominal_error_mm: opts.nominal_error_mm,
-        });
-    }
-    let refusal = usability::verdict(
-        &candidates[0],
-        candidates[0].rms_distance_to_nominal,
-        predicted,
-        sigma,
-        &diagnosis,
+        explored.search,
         opts,
-        &warnings,
+        &mut warnings,
     );
-
     let timings = Timings {
         stage1: explored.stage1_time,
         stage2: explored.stage2_time,
@@ -578,40 +510,15 @@ fn fit(
         stage1: explored.stage1,
         branches: explored.branches,
         candidates,
-        sigma,
-        sigma_estimated,
+        sigma: verdict.sigma,
+        sigma_estimated: verdict.sigma_estimated,
         warnings,
-        diagnosis,
+        diagnosis: verdict.diagnosis,
         rejected: Vec::new(),
-        nearest_alternative,
-        refusal,
+        nearest_alternative: verdict.nearest_alternative,
+        refusal: verdict.refusal,
         covariances,
     })
-}
-
-/// The exact-fit alternative (a candidate tying with the best) nearest the nominal, other than
-/// the best.
-fn nearest_alternative(candidates: &[Candidate], identified: LegSet) -> Option<Alternative> {
-    let best = &candidates[0];
-    candidates
-        .iter()
-        .enumerate()
-        .skip(1)
-        .filter(|(_, c)| c.ties_best)
-        .min_by(|a, b| {
-            a.1.rms_distance_to_nominal
-                .total_cmp(&b.1.rms_distance_to_nominal)
-        })
-        .map(|(position, c)| {
-            let d = aligned_point_distances(&c.geometry, &best.geometry, identified);
-            Alternative {
-                position,
-                rms_distance_to_nominal: c.rms_distance_to_nominal,
-                rms_distance_to_best: (d.iter().map(|x| x * x).sum::<f64>()
-                    / d.len().max(1) as f64)
-                    .sqrt(),
-            }
-        })
 }
 
 /// The nominal in its home frame, with offsets for readings (a nominal without offsets starts

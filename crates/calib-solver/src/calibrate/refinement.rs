@@ -5,7 +5,7 @@ use platform_model::HomeGeometry;
 use rayon::prelude::*;
 
 use crate::model::LengthModel;
-use crate::stage3::{Refinement, Stage3Options, refine};
+use crate::stage3::{Refinement, Stage3Options, Termination, refine};
 
 use super::branches::Explored;
 use super::images::{Symmetries, canonical, distances, max_diff, negate, reflect_angles};
@@ -48,29 +48,42 @@ pub(super) fn refine_starts(
         canon_starts.push(cg);
         image_of.push(prev);
     }
-    // the distinct starts, refined in parallel (each refinement is independent)
+    // the distinct starts, refined in parallel (each refinement is independent): those of the
+    // branches first, then the nominal's
     let todo: Vec<usize> = (0..explored.starts.len())
         .filter(|&i| image_of[i].is_none())
         .collect();
     let starts = &explored.starts;
-    let results: Vec<Refinement> = todo
-        .par_iter()
-        .map(|&i| {
-            let s = &starts[i];
-            // the nominal starts are the fall-back that must not be cut short: a nominal a few
-            // mm off an ill-conditioned robot may need hundreds of steps before its residual
-            // drops below the "far from any fit" threshold of the stall rule
-            if s.origin == Origin::Nominal {
-                let patient = Stage3Options {
-                    stall_above_rms: f64::INFINITY,
-                    ..*opts
-                };
-                refine(model, s.params.clone(), &patient)
-            } else {
-                refine(model, s.params.clone(), opts)
-            }
-        })
-        .collect();
+    let (branch_todo, nominal_todo): (Vec<usize>, Vec<usize>) = todo
+        .iter()
+        .partition(|&&i| starts[i].origin != Origin::Nominal);
+    let refine_all = |which: &[usize], o: &Stage3Options| -> Vec<(usize, Refinement)> {
+        which
+            .par_iter()
+            .map(|&i| (i, refine(model, starts[i].params.clone(), o)))
+            .collect()
+    };
+    let mut results = refine_all(&branch_todo, opts);
+    // The nominal starts are the fall-back: when no branch reached a fit (a coplanar platform,
+    // stages 1–2 skipped, a wrong branch everywhere) they must not be cut short — a nominal a few
+    // mm off an ill-conditioned robot may need hundreds of steps before its residual drops below
+    // the "far from any fit" threshold of the stall rule. When a branch did, they only check it
+    // and get the stall rule: their cost is then bounded whatever the nominal (a rough one
+    // otherwise crawls for thousands of steps, each linear in the poses).
+    let fitted = results
+        .iter()
+        .any(|(_, r)| r.rms <= opts.stall_above_rms && r.termination == Termination::Converged);
+    let nominal_opts = if fitted {
+        *opts
+    } else {
+        Stage3Options {
+            stall_above_rms: f64::INFINITY,
+            ..*opts
+        }
+    };
+    results.extend(refine_all(&nominal_todo, &nominal_opts));
+    results.sort_by_key(|(i, _)| *i);
+    let results: Vec<Refinement> = results.into_iter().map(|(_, r)| r).collect();
     let mut rms_of: Vec<f64> = vec![f64::NAN; explored.starts.len()];
     let mut refined: Vec<(Origin, Refinement)> = Vec::with_capacity(todo.len());
     for (&i, r) in todo.iter().zip(results) {

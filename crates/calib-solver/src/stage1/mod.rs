@@ -142,9 +142,11 @@ pub struct PairStage1 {
     pub free: [Leg; 4],
     /// For readings, the offsets ρ of the free legs that make D(ρ) rank 2 on this plane.
     pub offsets: Option<[f64; 4]>,
-    /// The matrix D (N × 4) that was eliminated.
+    /// The matrix D that was eliminated: N × 4, or for a pair of more than
+    /// [`ELIMINATION_POSES`] poses the rows of its elimination subset
+    /// ([`PairData::elimination_subset`]).
     pub d: DMatrix<f64>,
-    /// Singular values of D (their decay shows the rank-2 structure).
+    /// Singular values of the eliminated D (their decay shows the rank-2 structure).
     pub singular_values: Vec<f64>,
     /// Index of the second pivot pose (the first is pose 0), chosen for conditioning.
     pub pivot: usize,
@@ -246,6 +248,15 @@ impl Default for Stage1Options {
     }
 }
 
+/// Poses per pair the elimination runs on at most; a pair with more is eliminated on a subset
+/// spread over its angle range ([`PairData::elimination_subset`]), and every pose joins in the
+/// least-squares fit that follows. Sixteen well-spread poses determine the two curves as well as
+/// thousands (the fit over all of them carries the accuracy), and keep the elimination's cost
+/// independent of the number of poses: with every pose, the pivots were chosen among poses next
+/// to home at 10⁵ poses (the division by n_m is best conditioned there) and the noise turned
+/// ±τ complex.
+pub const ELIMINATION_POSES: usize = 16;
+
 /// The second singular value of D below this fraction of the first: D has rank < 2 (the poses do
 /// not turn the platform). Rounding in D is ~1e-16 relative; genuine poses a degree apart give
 /// ratios above 1e-6.
@@ -288,6 +299,58 @@ impl PairData {
         })
     }
 
+    /// The data of the poses `rows` only, in that order.
+    pub fn select(&self, rows: &[usize]) -> PairData {
+        let pick = |m: &DMatrix<f64>| DMatrix::from_fn(rows.len(), 4, |r, c| m[(rows[r], c)]);
+        PairData {
+            pair: self.pair,
+            free: self.free,
+            d0: pick(&self.d0),
+            dq: pick(&self.dq),
+        }
+    }
+
+    /// The poses the elimination runs on when a pair has more than [`ELIMINATION_POSES`]:
+    /// farthest-point sampling of the rows of `[D⁰ | ΔQ]`, the home pose (the zero row) counting as
+    /// chosen, so that the subset spreads over the angle range and keeps away from home. (Each
+    /// row is a linear image of the pose's `(1 − cos θ, sin θ)` and, for readings, of its
+    /// reading changes: poses far apart in angle are far apart here.) `None` when every pose is
+    /// used. Sorted, in pose order.
+    pub fn elimination_subset(&self) -> Option<Vec<usize>> {
+        let n = self.d0.nrows();
+        if n <= ELIMINATION_POSES {
+            return None;
+        }
+        let rows: Vec<nalgebra::SVector<f64, 8>> = (0..n)
+            .map(|i| {
+                nalgebra::SVector::<f64, 8>::from_fn(|c, _| {
+                    if c < 4 {
+                        self.d0[(i, c)]
+                    } else {
+                        self.dq[(i, c - 4)]
+                    }
+                })
+            })
+            .collect();
+        // distance of every row to the nearest chosen one, home included
+        let mut nearest: Vec<f64> = rows.iter().map(|r| r.norm()).collect();
+        let mut chosen = Vec::with_capacity(ELIMINATION_POSES);
+        for _ in 0..ELIMINATION_POSES {
+            let (far, _) = nearest
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .expect("more rows than the subset");
+            chosen.push(far);
+            let r = rows[far];
+            for (d, row) in nearest.iter_mut().zip(&rows) {
+                *d = d.min((row - r).norm());
+            }
+        }
+        chosen.sort_unstable();
+        Some(chosen)
+    }
+
     /// `D(ρ) = D⁰ + ΔQ diag(ρ)`.
     pub fn d_at(&self, rho: &[f64; 4]) -> DMatrix<f64> {
         let mut d = self.d0.clone();
@@ -325,9 +388,14 @@ pub fn stage1_pair(
     prior: Option<&[f64; 6]>,
     opts: &Stage1Options,
 ) -> Result<PairRoots, SolveError> {
-    let data = PairData::new(home, pm)?;
+    let full = PairData::new(home, pm)?;
+    let subset = full.elimination_subset();
+    let data = match &subset {
+        Some(rows) => full.select(rows),
+        None => full.clone(),
+    };
     let mut four_lines_failure = None;
-    let (planes, eliminations) = match quantity {
+    let (planes, mut eliminations) = match quantity {
         Quantity::Length => (Vec::new(), vec![bezout::eliminate(&data, None, opts)?]),
         Quantity::Reading => match (four_lines::eliminate_planes(&data, opts), prior) {
             (Ok(r), _) => r,
@@ -358,6 +426,11 @@ pub fn stage1_pair(
     let closed_form_agreement = agreements
         .filter(|a| !a.is_empty())
         .map(|a| a.into_iter().fold(0.0, f64::max));
+    if let Some(rows) = &subset {
+        for e in eliminations.iter_mut() {
+            extend_elimination(e, &full, rows, opts);
+        }
+    }
     Ok(PairRoots {
         pair: pm.pair,
         planes,
@@ -365,6 +438,22 @@ pub fn stage1_pair(
         closed_form_agreement,
         four_lines_failure,
     })
+}
+
+/// An elimination run on the poses `rows` of `full`, its candidates extended to every pose
+/// ([`refine::extend_to_all_poses`]; a candidate that does not extend becomes a complex root) and
+/// its pivot poses renumbered in `full`.
+fn extend_elimination(e: &mut PairStage1, full: &PairData, rows: &[usize], opts: &Stage1Options) {
+    for root in e.roots.iter_mut() {
+        if let Some(sub) = root.solution.take() {
+            root.solution = refine::extend_to_all_poses(&sub, full, opts.refine_steps);
+            if root.solution.is_none() {
+                root.kind = RootKind::Complex;
+            }
+        }
+    }
+    e.pivot = rows[e.pivot];
+    e.curves = e.curves.map(|c| rows[c]);
 }
 
 #[cfg(test)]
