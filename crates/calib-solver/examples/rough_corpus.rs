@@ -4,10 +4,11 @@
 //! best candidate is the planted truth, and the time it took.
 //!
 //! ```text
-//! cargo run --release -p calib-solver --example rough_corpus -- [ROBOTS] [KINDS] [ERRORS]
+//! cargo run --release -p calib-solver --example rough_corpus -- [ROBOTS] [KINDS] [ERRORS] [STALL]
 //! ```
 //! KINDS is a comma list of `paper`, `six`, `noleg1` (default all), ERRORS a comma list of mm
-//! (default 10,20,30,50).
+//! (default 10,20,30,50), STALL the accepted steps after which stage 3 gives up a start still far
+//! from any fit (`Stage3Options::stall_after_steps`, default 30).
 
 use std::time::Instant;
 
@@ -22,17 +23,24 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 fn robot(seed: u64, offsets: bool) -> Geometry {
     let mut bytes = [0u8; 32];
     bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    let mut runner =
-        TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &bytes));
+    let mut runner = TestRunner::new_with_rng(
+        Config::default(),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &bytes),
+    );
     if offsets {
-        arb_geometry_with_offsets().new_tree(&mut runner).unwrap().current()
+        arb_geometry_with_offsets()
+            .new_tree(&mut runner)
+            .unwrap()
+            .current()
     } else {
         arb_geometry().new_tree(&mut runner).unwrap().current()
     }
 }
 
 fn pairs(list: &[(i64, i64)]) -> Vec<ClampedPair> {
-    list.iter().map(|&(a, b)| ClampedPair::new(a, b).unwrap()).collect()
+    list.iter()
+        .map(|&(a, b)| ClampedPair::new(a, b).unwrap())
+        .collect()
 }
 
 fn main() {
@@ -50,6 +58,7 @@ fn main() {
         .split(',')
         .map(|s| s.parse().unwrap())
         .collect();
+    let stall: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(30);
     for kind in &kinds {
         let readings = kind != "paper";
         let list: Vec<ClampedPair> = match kind.as_str() {
@@ -66,12 +75,19 @@ fn main() {
                     if readings {
                         p = p.recording_readings();
                     }
-                    let Ok(sim) = simulate(&truth, &p) else { continue };
+                    let Ok(sim) = simulate(&truth, &p) else {
+                        continue;
+                    };
                     let mut nominal = perturbed(&truth, e, 1000 + r);
                     if readings {
-                        nominal = with_perturbed_offsets(&nominal, truth.offsets().unwrap(), e, 2000 + r);
+                        nominal =
+                            with_perturbed_offsets(&nominal, truth.offsets().unwrap(), e, 2000 + r);
                     }
-                    let opts = CalibrationOptions { nominal_error_mm: e, ..Default::default() };
+                    let mut opts = CalibrationOptions {
+                        nominal_error_mm: e,
+                        ..Default::default()
+                    };
+                    opts.stage3.stall_after_steps = stall;
                     let t0 = Instant::now();
                     let res = calibrate(&nominal, &sim.measurements, &opts);
                     let dt = t0.elapsed().as_secs_f64();
@@ -80,12 +96,24 @@ fn main() {
                     match res {
                         Ok(cal) => {
                             ok += 1;
-                            let (_, _, mx) = point_errors(&cal.best().geometry, &th, cal.model.identified_legs());
-                            let tol = if matches!(noise, Noise::None) { 1e-5 } else { (10.0 * cal.best_std().rms_base().max(cal.best_std().rms_platform())).max(1e-3) };
+                            let (_, _, mx) = point_errors(
+                                &cal.best().geometry,
+                                &th,
+                                cal.model.identified_legs(),
+                            );
+                            let tol = if matches!(noise, Noise::None) {
+                                1e-5
+                            } else {
+                                (10.0
+                                    * cal.best_std().rms_base().max(cal.best_std().rms_platform()))
+                                .max(1e-3)
+                            };
                             if mx < tol {
                                 first += 1;
                             } else {
-                                eprintln!("  {kind} {noise:?} e={e} robot {r}: best is {mx:.3} mm off (tol {tol:.3})");
+                                eprintln!(
+                                    "  {kind} {noise:?} e={e} robot {r}: best is {mx:.3} mm off (tol {tol:.3})"
+                                );
                             }
                         }
                         Err(err) => {
@@ -96,7 +124,11 @@ fn main() {
                 }
                 println!(
                     "{kind:>7} {:>8} nominal ±{e:>4} mm: accepted {ok}/{robots}, truth first {first}, refused {refused}, slowest {worst_t:.3} s",
-                    if matches!(noise, Noise::None) { "exact" } else { "1 µm" }
+                    if matches!(noise, Noise::None) {
+                        "exact"
+                    } else {
+                        "1 µm"
+                    }
                 );
             }
         }

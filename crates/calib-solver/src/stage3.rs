@@ -144,10 +144,15 @@ pub struct Stage3Options {
     /// Relative step tolerance of [`refine`]. Default 1e-12.
     pub xtol: f64,
     /// [`refine`] gives up on a start whose RMS residual stays above this (mm) while the cost
-    /// decreases by less than 10 % over 6 accepted steps, or after 30 accepted steps. Default ∞
-    /// (never); the calibration sets it to its "not a fit" threshold, so that wrong branches cost
-    /// little.
+    /// decreases by less than 10 % over 6 accepted steps, or after `stall_after_steps` accepted
+    /// steps. Default ∞ (never); the calibration sets it to its "not a fit" threshold, so that
+    /// wrong branches cost little.
     pub stall_above_rms: f64,
+    /// Accepted steps after which a start still above `stall_above_rms` is given up. Default 30:
+    /// on the rough-nominal corpus (`examples/rough_corpus.rs`, 40 random robots, nominals 20 and
+    /// 50 mm off, lengths and readings, noise-free and 1 µm) 20 loses no session and 12 loses 6 of
+    /// 320 (starts from a spurious minimum of stage 2 that crawl to the truth).
+    pub stall_after_steps: usize,
 }
 
 impl Default for Stage3Options {
@@ -158,6 +163,7 @@ impl Default for Stage3Options {
             ftol: 1e-10,
             xtol: 1e-12,
             stall_above_rms: f64::INFINITY,
+            stall_after_steps: STALL_AFTER_STEPS,
         }
     }
 }
@@ -207,7 +213,7 @@ pub fn refine(model: &LengthModel, start: DVector<f64>, opts: &Stage3Options) ->
     'outer: for _ in 0..opts.max_iterations {
         let far = (cost / m).sqrt() > opts.stall_above_rms;
         if far
-            && (history.len() > STALL_AFTER_STEPS
+            && (history.len() > opts.stall_after_steps
                 || (history.len() > STALL_WINDOW
                     && cost > STALL_DECREASE * history[history.len() - 1 - STALL_WINDOW]))
         {

@@ -54,7 +54,6 @@ pub(super) struct Explored {
     pub search: Search,
 }
 
-
 /// Whether the pairs that clamp leg 1 determine stage 2: at least as many invariant equations
 /// (8 per pair) as unknowns (7 directions, and u_j — with ρ_j for readings — for legs 2..6),
 /// every leg 2..6 free in at least two of them.
@@ -381,7 +380,7 @@ fn enumerate(m: &Measurements, model: &LengthModel, nominal: &HomeGeometry, out:
     if results.iter().any(|r| r.1) {
         out.search = Search::Global;
     }
-    let results: Vec<Vec<Stage2Result>> = results.into_iter().map(|r| r.0).collect();
+    let results = consistent_solutions(results.into_iter().map(|r| r.0).collect());
     let symmetric = Symmetries::of(m).radial;
     let all_candidates: Vec<Vec<&PairSolution>> =
         out.stage1.iter().map(|r| r.candidates()).collect();
@@ -419,6 +418,33 @@ fn enumerate(m: &Measurements, model: &LengthModel, nominal: &HomeGeometry, out:
     }
     out.branches = branches;
     out.starts = starts;
+}
+
+/// A stage-2 solution whose RMS residual exceeds the best one's (over every branch) by more than
+/// this factor is not carried to stage 3: the global search's other local minima, and branches of
+/// inconsistent planes, fit the invariants worse by orders of magnitude (a stage-3 start from one
+/// of them crawls for ~50 evaluations before the stall rule gives it up), while the consistent
+/// solutions fit within the noise of the invariants. Measured on the rough-nominal corpus
+/// (`examples/rough_corpus.rs`): no session loses its fit at 10.
+const STAGE2_KEEP_FACTOR: f64 = 10.0;
+
+/// Below this RMS (mm²) a stage-2 solution is exact to rounding (noise-free invariants reach
+/// 1e-10): such solutions are all kept, whatever their ratio to the best.
+const STAGE2_EXACT: f64 = 1e-6;
+
+/// The stage-2 solutions worth a start: those within [`STAGE2_KEEP_FACTOR`] of the best RMS, or
+/// exact; a branch keeps its solutions in order.
+fn consistent_solutions(results: Vec<Vec<Stage2Result>>) -> Vec<Vec<Stage2Result>> {
+    let best = results
+        .iter()
+        .flatten()
+        .map(|s| s.rms)
+        .fold(f64::INFINITY, f64::min);
+    let limit = (STAGE2_KEEP_FACTOR * best).max(STAGE2_EXACT);
+    results
+        .into_iter()
+        .map(|r| r.into_iter().filter(|s| s.rms <= limit).collect())
+        .collect()
 }
 
 /// Two stage-2 solutions are the same when their directions agree up to the sign of each (the

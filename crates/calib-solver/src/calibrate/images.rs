@@ -162,9 +162,12 @@ pub fn point_reflection(g: &HomeGeometry, legs: LegSet) -> Option<HomeGeometry> 
         out.base[j] = -g.base[j];
         out.platform[j] = -g.platform[j];
     }
-    let frame =
-        platform_model::HomeFrame::from_points(&Vector3::zeros(), &out.platform[1], &out.platform[2])
-            .ok()?;
+    let frame = platform_model::HomeFrame::from_points(
+        &Vector3::zeros(),
+        &out.platform[1],
+        &out.platform[2],
+    )
+    .ok()?;
     for j in 0..6 {
         out.base[j] = frame.to_home(&out.base[j]);
         out.platform[j] = frame.to_home(&out.platform[j]);
@@ -195,25 +198,6 @@ pub(super) fn reflect_angles(
             }
         })
         .collect()
-}
-
-/// A geometry and its pose angles mapped to a variant (point reflections, then radial duals, then
-/// the mirror); `None` if the reflection is degenerate.
-pub(super) fn apply_variant(
-    g: &HomeGeometry,
-    angles: &[Vec<f64>],
-    pairs: &[platform_model::ClampedPair],
-    v: Variant,
-) -> Option<(HomeGeometry, Vec<Vec<f64>>)> {
-    let (r, a) = if v.reflected.is_empty() {
-        (*g, angles.to_vec())
-    } else {
-        (
-            point_reflection(g, v.reflected)?,
-            reflect_angles(angles, pairs, v.reflected),
-        )
-    };
-    Some(image(&r, &a, v.mirror, v.radial))
 }
 
 /// The member of a solution's symmetry class nearest the nominal (with `symmetric` false only the

@@ -73,20 +73,24 @@ pub(super) fn refine_starts(
     let fitted = results
         .iter()
         .any(|(_, r)| r.rms <= opts.stall_above_rms && r.termination == Termination::Converged);
-    let nominal_opts = if fitted {
-        *opts
+    let (nominal_todo, nominal_opts) = if fitted {
+        // a check of the branches: the first nominal start (its angles from stage 1), cut by the
+        // stall rule; the per-pose scan only differs from it by its angles
+        (&nominal_todo[..nominal_todo.len().min(1)], *opts)
     } else {
-        Stage3Options {
-            stall_above_rms: f64::INFINITY,
-            ..*opts
-        }
+        (
+            &nominal_todo[..],
+            Stage3Options {
+                stall_above_rms: f64::INFINITY,
+                ..*opts
+            },
+        )
     };
-    results.extend(refine_all(&nominal_todo, &nominal_opts));
+    results.extend(refine_all(nominal_todo, &nominal_opts));
     results.sort_by_key(|(i, _)| *i);
-    let results: Vec<Refinement> = results.into_iter().map(|(_, r)| r).collect();
     let mut rms_of: Vec<f64> = vec![f64::NAN; explored.starts.len()];
-    let mut refined: Vec<(Origin, Refinement)> = Vec::with_capacity(todo.len());
-    for (&i, r) in todo.iter().zip(results) {
+    let mut refined: Vec<(Origin, Refinement)> = Vec::with_capacity(results.len());
+    for (i, r) in results {
         rms_of[i] = r.rms;
         refined.push((explored.starts[i].origin.clone(), r));
     }

@@ -49,7 +49,14 @@ pub(super) fn assess(
     } else {
         SigmaSource::Given
     };
-    let diagnosis = diagnose(model, &best.params, &best_cov, sigma, source, &opts.diagnosis);
+    let diagnosis = diagnose(
+        model,
+        &best.params,
+        &best_cov,
+        sigma,
+        source,
+        &opts.diagnosis,
+    );
     if best_cov.condition > ILL_CONDITIONED {
         warnings.push(Warning::IllConditioned {
             condition: best_cov.condition,
@@ -58,15 +65,7 @@ pub(super) fn assess(
     let nearest_alternative = nearest_alternative(candidates, model.identified_legs());
     let predicted = predicted_error(&best_cov, model, sigma);
     plausibility_warnings(best, nearest_alternative, predicted, opts, warnings);
-    let refusal = verdict(
-        best,
-        predicted,
-        sigma,
-        &diagnosis,
-        search,
-        opts,
-        warnings,
-    );
+    let refusal = verdict(best, predicted, sigma, &diagnosis, search, opts, warnings);
     Assessment {
         sigma,
         sigma_estimated,
@@ -179,11 +178,7 @@ fn residual_limit(opts: &CalibrationOptions) -> f64 {
 }
 
 /// σ of one measurement: given, or estimated from the best fit, `σ̂² = SSR/(m − n)`.
-fn sigma(
-    best: &Candidate,
-    model: &LengthModel,
-    opts: &CalibrationOptions,
-) -> (f64, bool) {
+fn sigma(best: &Candidate, model: &LengthModel, opts: &CalibrationOptions) -> (f64, bool) {
     match opts.sigma {
         Some(s) => (s, false),
         None => {

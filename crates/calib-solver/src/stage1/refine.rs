@@ -160,24 +160,23 @@ fn schur_step(ne: &Normal) -> Option<(Global, Vec<f64>)> {
         }
     }
     let step_g = -sm.cholesky()?.solve(&rhs);
-    let step_t = ne
-        .b
-        .iter()
-        .zip(&ne.d)
-        .zip(&ne.gt)
-        .map(|((bi, &di), &gi)| {
-            if di > 0.0 {
-                -(gi + bi.dot(&step_g)) / di
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let step_t =
+        ne.b.iter()
+            .zip(&ne.d)
+            .zip(&ne.gt)
+            .map(|((bi, &di), &gi)| {
+                if di > 0.0 {
+                    -(gi + bi.dot(&step_g)) / di
+                } else {
+                    0.0
+                }
+            })
+            .collect();
     Some((step_g, step_t))
 }
 
 /// Step halvings tried before a Gauss–Newton step is given up: a step that lowers the cost at
-/// none of 1, 1/2 .. 1/16 of its length is at the minimum within rounding (with noise), and each
+/// none of 1, 1/2, 1/4, 1/8 of its length is at the minimum within rounding (with noise), and each
 /// try is a pass over every pose.
 const HALVINGS: usize = 4;
 
@@ -300,13 +299,7 @@ pub(super) fn extend_to_all_poses(
     let rho = sub.offsets;
     let (x, y) = sub.invariants_at(&rho.unwrap_or([0.0; 4]));
     let (hx, hy) = (Vector4::from(x), Vector4::from(y));
-    let m = Matrix2::new(
-        hx.dot(&hx),
-        hx.dot(&hy),
-        hy.dot(&hx),
-        hy.dot(&hy),
-    )
-    .try_inverse()?;
+    let m = Matrix2::new(hx.dot(&hx), hx.dot(&hy), hy.dot(&hx), hy.dot(&hy)).try_inverse()?;
     let d = data.d_at(&rho.unwrap_or([0.0; 4]));
     let angles: Vec<f64> = (0..d.nrows())
         .map(|i| {

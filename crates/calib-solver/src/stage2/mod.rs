@@ -211,12 +211,43 @@ impl System<'_> {
     /// The sum of squared residuals of leg j's rows at directions v (with u_j, and ρ_j when
     /// estimated, at their least-squares values); 0 without rows.
     pub(super) fn leg_cost(&self, v: &[Vector3<f64>; 6], j: usize) -> f64 {
+        if !self.estimate_offsets {
+            if let Some(c) = self.leg_cost_fixed_offsets(v, j) {
+                return c;
+            }
+        }
         let rw = self.rows(v, j);
         let Some((_, z)) = self.solve(&rw) else {
             return 0.0;
         };
         let (rows, rhs) = rw.slices();
-        rows.iter().zip(rhs).map(|(r, y)| (y - r.dot(&z)).powi(2)).sum()
+        rows.iter()
+            .zip(rhs)
+            .map(|(r, y)| (y - r.dot(&z)).powi(2))
+            .sum()
+    }
+
+    /// [`System::leg_cost`] with the offsets held (three unknowns): from the normal equations,
+    /// `yᵀy − (Aᵀy)ᵀ(AᵀA)⁻¹(Aᵀy)`, accumulated row by row without forming the rows (the search's
+    /// grid evaluates it thousands of times). `None` if AᵀA is not positive definite.
+    fn leg_cost_fixed_offsets(&self, v: &[Vector3<f64>; 6], j: usize) -> Option<f64> {
+        let rho0 = self.offsets.map_or(0.0, |o| o[j]);
+        let (mut ata, mut aty, mut yty) = (Matrix3::zeros(), Vector3::zeros(), 0.0);
+        let vj = v[j];
+        for p in self.pairs {
+            let Some(c) = p.free.iter().position(|f| f.index() == j) else {
+                continue;
+            };
+            let vk = v[p.k.index()];
+            let ax = vj - vk * vk.dot(&vj);
+            let ay = vj.cross(&vk);
+            let (x, y) = (p.x[c] + rho0 * p.dx[c], p.y[c] + rho0 * p.dy[c]);
+            ata += ax * ax.transpose() + ay * ay.transpose();
+            aty += ax * x + ay * y;
+            yty += x * x + y * y;
+        }
+        let ch = ata.cholesky()?;
+        Some((yty - aty.dot(&ch.solve(&aty))).max(0.0))
     }
 
     /// The residual rows of leg j at directions v (after its least-squares u_j), appended to

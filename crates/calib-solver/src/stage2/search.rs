@@ -26,18 +26,21 @@
 
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector3};
 
-use super::System;
 #[cfg(test)]
 use super::PairInvariants;
+use super::System;
 
-/// Grid spacing of the angles (degrees).
-const GRID_STEP_DEG: f64 = 5.0;
+/// Grid spacing of the angles (degrees). On 201 random robots (`arb_geometry` and the built-in
+/// one, the paper's pairs, lengths and readings, noise-free and 1 µm) 5°, 10° and 15° find the
+/// same solutions; 10° leaves a margin.
+const GRID_STEP_DEG: f64 = 10.0;
 /// Grid spacing of a free leg's direction on the half sphere (degrees).
-const LEG_STEP_DEG: f64 = 10.0;
-/// Lowest local minima of the axes' grid polished at most.
-const MAX_AXES: usize = 6;
+const LEG_STEP_DEG: f64 = 15.0;
+/// Lowest local minima of the axes' grid polished at most: on the same robots 2, 3 and 6 find
+/// the same solutions on a 10° grid (on a 15° grid 2 misses one); 3 leaves a margin.
+const MAX_AXES: usize = 3;
 /// Gauss–Newton steps of a polish.
-const POLISH_STEPS: usize = 30;
+const POLISH_STEPS: usize = 8;
 
 /// How the axes are parametrised: three pivots, and each other axis as a combination of them.
 #[derive(Debug, Clone)]
@@ -106,9 +109,12 @@ impl Parametrisation {
                 .collect(),
         };
         let block = |d: &[usize]| DMatrix::from_fn(nd, nd, |r, c| null[c][d[r]]);
-        let dep = subsets
-            .into_iter()
-            .max_by(|a, b| block(a).determinant().abs().total_cmp(&block(b).determinant().abs()))?;
+        let dep = subsets.into_iter().max_by(|a, b| {
+            block(a)
+                .determinant()
+                .abs()
+                .total_cmp(&block(b).determinant().abs())
+        })?;
         let piv: Vec<usize> = (0..p).filter(|c| !dep.contains(c)).collect();
         // Σ_d B[d,c] v_d = −Σ_i C[i,c] v_i for every null vector c: v_dep = −B⁻ᵀ Cᵀ v_piv
         let b = block(&dep);
@@ -481,7 +487,10 @@ fn platform_direction(
     } else {
         1.0
     };
-    let (ch, sh) = ((0.5 * (1.0 + cos_psi)).sqrt(), (0.5 * (1.0 - cos_psi)).sqrt());
+    let (ch, sh) = (
+        (0.5 * (1.0 + cos_psi)).sqrt(),
+        (0.5 * (1.0 - cos_psi)).sqrt(),
+    );
     (pp * ch - pm * sh).normalize()
 }
 
