@@ -163,13 +163,7 @@ fn stage1_finds_its_candidates_on_twenty_thousand_poses() {
 
 #[test]
 fn noise_free_on_the_builtin_robot_with_every_alternative() {
-    let (truth, nominal) = measured();
-    let sim = simulate(
-        &truth,
-        &paper_protocol(REFERENCE_ANGLES_DEG, Noise::None, 0),
-    )
-    .unwrap();
-    let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    let (truth, cal) = builtin_noise_free();
     let t = truth.in_home_frame().unwrap();
     let (_, _, mx) = point_errors(&cal.best().geometry, &t, cal.model.identified_legs());
     assert!(mx < 1e-8, "{mx}");
@@ -219,13 +213,9 @@ fn noise_free_on_the_builtin_robot_with_every_alternative() {
     }
 }
 
-/// method.md §4: on the built-in robot a second, genuinely different geometry fits the paper's
-/// session exactly (1447 mm from the nominal). The local stage 2 of earlier versions reached it
-/// from the nominal on a reflected branch; the global search of issue 20 does not (known gap,
-/// docs/method.md §3): this test records the promise until it is kept again.
-#[test]
-#[ignore = "issue 20: the global stage 2 misses the second exact geometry of the built-in robot"]
-fn noise_free_on_the_builtin_robot_finds_the_second_exact_geometry() {
+/// The built-in robot (truth `nategh-agheli-2009-measured`) calibrated noise-free from its design
+/// on the paper's session: the truth and the calibration.
+fn builtin_noise_free() -> (Geometry, calib_solver::Calibration) {
     let (truth, nominal) = measured();
     let sim = simulate(
         &truth,
@@ -233,6 +223,17 @@ fn noise_free_on_the_builtin_robot_finds_the_second_exact_geometry() {
     )
     .unwrap();
     let cal = calibrate(&nominal, &sim.measurements, &CalibrationOptions::default()).unwrap();
+    (truth, cal)
+}
+
+/// method.md §4: on the built-in robot a second, genuinely different geometry fits the paper's
+/// session exactly (1447 mm from the nominal). The local stage 2 of earlier versions reached it
+/// from the nominal on a reflected branch; the global search of issue 20 does not (known gap,
+/// docs/method.md §3): this test records the promise until it is kept again.
+#[test]
+#[ignore = "issue 20: the global stage 2 misses the second exact geometry of the built-in robot"]
+fn noise_free_on_the_builtin_robot_finds_the_second_exact_geometry() {
+    let (_, cal) = builtin_noise_free();
     let exact: Vec<_> = cal
         .solutions()
         .iter()

@@ -23,13 +23,15 @@
 //!    Three poses are not enough (the paper's claim is wrong: the angles then form a curve).
 //! 2. **Stage 2** ([`stage2::stage2`]): `X = v_jᵀ(I − v_k v_kᵀ) u_j`, `Y = (v_j × v_k)·u_j` with
 //!    `u_j = |b_j| a_j`: linear in u_j, variable projection over the 7 direction parameters by
-//!    Levenberg–Marquardt from the nominal; |b_j| from the home equation (two roots).
+//!    Levenberg–Marquardt, started from a global search over the pair axes
+//!    ([`stage2::stage2_global`]: the Y have rank 3, so the axes depend on 6 − p angles, gridded)
+//!    and from the nominal; |b_j| from the home equation (two roots).
 //! 3. **Stage 3** ([`stage3::refine`]): maximum likelihood over every raw length, unknowns the 27
 //!    coordinates and one angle per pose, analytic Jacobian ([`model::LengthModel::jacobian`]);
 //!    covariance `σ²(JᵀJ)⁻¹` ([`stage3::Covariance`], through the Schur complement of the angle
 //!    block: linear in the number of poses), which at the truth is the Cramér–Rao bound.
-//! 4. **Ranking** ([`calibrate`]): every branch (stage-1 candidate per pair) goes through stages
-//!    2–3, plus a start from the nominal; the exact symmetries — the mirror `z → −z` and the
+//! 4. **Ranking** ([`calibrate`]): every branch (stage-1 candidate per pair, one per class of
+//!    exact point reflections) goes through stages 2–3, plus a start from the nominal; the exact symmetries — the mirror `z → −z` and the
 //!    per-leg radial duals ([`radial_dual`]) — are added; candidates are ranked by residual
 //!    (ties within the noise) and then by distance to the nominal.
 //! 5. **Diagnosis** ([`diagnosis`]): normalised residuals of the best fit locate suspect

@@ -566,7 +566,10 @@ fn second_step(
     let second = stage2_from(pairs, &first, home, offsets);
     let real = |r: &Stage2Result| r.radii.iter().skip(1).filter(|x| x.is_some()).count();
     let ran_away = match (first.offsets, second.offsets) {
-        (Some(a), Some(b)) => (1..6).any(|j| !((a[j] - b[j]).abs() <= OFFSET_RUNAWAY_MM)),
+        (Some(a), Some(b)) => (1..6).any(|j| {
+            let d = (a[j] - b[j]).abs();
+            d.is_nan() || d > OFFSET_RUNAWAY_MM
+        }),
         _ => true,
     };
     if ran_away || real(&second) < real(&first) {
@@ -803,29 +806,7 @@ mod tests {
         let g = platform_model::Geometry::new("t", base, platform, *g.home()).unwrap();
         let h = g.in_home_frame().unwrap();
         // exact invariants X, Y of the true geometry
-        let pairs: Vec<PairInvariants> = (2..=5)
-            .map(|k| {
-                let pair = ClampedPair::new(1, k).unwrap();
-                let vk = h.platform[k as usize - 1].normalize();
-                let free = pair.free_legs();
-                PairInvariants {
-                    k: Leg::ALL[k as usize - 1],
-                    free,
-                    x: free.map(|l| {
-                        let j = l.index();
-                        h.platform[j]
-                            .dot(&((Matrix3::identity() - vk * vk.transpose()) * h.base[j]))
-                    }),
-                    y: free.map(|l| {
-                        let j = l.index();
-                        h.platform[j].dot(&vk.cross(&h.base[j]))
-                    }),
-                    dx: [0.0; 4],
-                    dy: [0.0; 4],
-                    offsets: None,
-                }
-            })
-            .collect();
+        let pairs = search::tests::invariants(&h, &[2, 3, 4, 5]);
         let sys = System {
             pairs: &pairs,
             offsets: None,

@@ -433,7 +433,7 @@ fn algebraic_direction(sys: &System, dirs: &[Vector3<f64>; 6], j: usize) -> Opti
     }
     let w = vtv.try_inverse()? * vty;
     let n = w.norm();
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return None;
     }
     let wh = w / n;
@@ -546,7 +546,7 @@ pub(super) fn to_home_frame(dirs: &[Vector3<f64>; 6]) -> Option<[Vector3<f64>; 6
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use platform_model::{ClampedPair, HomeGeometry, Leg};
 
