@@ -645,7 +645,7 @@ pub fn stage2_from_directions(
     second_step(pairs, first, home, offsets)
 }
 
-/// Stage 2 without a nominal: every start of the global search over the pair axes ([`search`]),
+/// Stage 2 without a nominal: every start of the global search over the pair axes (`stage2/search.rs`),
 /// each polished by the variable projection of [`stage2_from_directions`], distinct results (up to
 /// the mirror and the sign of each direction) best first. Empty when the search does not apply
 /// (fewer than 3 or more than 5 pairs (1,k)).
