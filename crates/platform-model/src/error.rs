@@ -217,6 +217,32 @@ pub enum ModelError {
         /// The keys that tell.
         why: &'static str,
     },
+    /// A simulated universal joint whose leg lies along its first axis: the joint is at its
+    /// singularity and the second axis is undefined (`faults.ujoint`).
+    #[error(
+        "the {end} universal joint of leg {leg} is at its singularity at {at}: the leg is {degrees:.3e}° from the joint's first axis"
+    )]
+    UJointSingular {
+        /// The leg.
+        leg: Leg,
+        /// `base` or `platform`.
+        end: &'static str,
+        /// Where in the session (`home`, or `pair[b].angles[i]`).
+        at: String,
+        /// Angle between the leg and the first axis (degrees).
+        degrees: f64,
+    },
+    /// The static equilibrium of the six legs under the simulated load has no unique solution
+    /// (the pose is at or near a singularity of the platform): `faults.load`.
+    #[error(
+        "the legs cannot carry the load at {at}: the static equilibrium is singular there (condition number {condition:.3e})"
+    )]
+    SingularStatics {
+        /// Where in the session (`home`, or `pair[b].angles[i]`).
+        at: String,
+        /// Condition number of the 6×6 statics matrix.
+        condition: f64,
+    },
     /// Unknown built-in robot name.
     #[error("unknown built-in robot `{name}` (known: {known})")]
     UnknownBuiltin {
@@ -499,6 +525,31 @@ pub enum KeyProblem {
         value: String,
         /// The form required, as a phrase (e.g. "an RFC 3339 UTC date").
         expected: &'static str,
+    },
+    /// A number outside the range a key accepts.
+    #[error(
+        "{} is outside {what} [{}, {}]",
+        Num(*.value), Num(*.min), Num(*.max)
+    )]
+    OutOfRange {
+        /// The value given.
+        value: f64,
+        /// Smallest accepted value.
+        min: f64,
+        /// Largest accepted value.
+        max: f64,
+        /// What the range is, as a phrase (e.g. "the accepted relative scale errors").
+        what: &'static str,
+    },
+    /// An index (1-based, as written) beyond the entries it refers to.
+    #[error("{what} {index} does not exist: there are {count}")]
+    IndexOutOfRange {
+        /// The index as written (1-based).
+        index: i64,
+        /// How many entries there are.
+        count: usize,
+        /// Of what (e.g. "[[pair]] block", "pose of pair block 2").
+        what: String,
     },
     /// The value is invalid for a reason the model states.
     #[error("{0}")]

@@ -67,6 +67,7 @@
 
 mod builtin;
 mod error;
+mod faults;
 pub mod files;
 #[cfg(feature = "proptest-support")]
 pub mod fixtures;
@@ -94,6 +95,11 @@ pub use files::robot::{
     MAX_RFC3339_SECONDS, Provenance, ProvenanceInput, RobotFile, parse_robot, parse_robot_file,
     rfc3339_utc, sha256_hex, write_robot, write_robot_file,
 };
+pub use faults::{
+    Directions, Effect, Fault, FaultySimulation, Faults, JointEnd, Load, MAX_SCALE, MAX_TILT_DEG,
+    Machine, SessionPoint, directions, simulate_with_faults,
+};
+pub use files::faults::{FaultyProtocol, parse_protocol_with_faults, write_faults};
 pub use files::{FileWarning, MAX_LENGTH_MM, ParseOptions, Parsed};
 pub use frame::{HomeFrame, HomeGeometry};
 pub use geometry::{COINCIDENCE_TOLERANCE_MM, Geometry, ROTATION_TOLERANCE};

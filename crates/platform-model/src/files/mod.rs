@@ -23,6 +23,7 @@
 //! value; those are written as the degree value that reads back nearest, within one ulp.
 
 pub mod export;
+pub mod faults;
 mod keys;
 pub mod measurements;
 pub mod protocol;
