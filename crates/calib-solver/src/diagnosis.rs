@@ -38,6 +38,7 @@ use statrs::distribution::{ChiSquared, ContinuousCDF, Normal, StudentsT};
 
 use crate::model::{LengthModel, Reading};
 use crate::stage3::Covariance;
+use crate::systematic::Systematic;
 
 /// Options of the diagnosis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -164,6 +165,9 @@ pub struct Diagnosis {
     pub outlier_test: OutlierTest,
     /// The χ² test, when σ is given.
     pub chi_square: Option<ChiSquareTest>,
+    /// The systematic-fault tests of the same fit ([`crate::systematic`]); filled in by the
+    /// calibration (empty from [`diagnose`], which does not see the session's order).
+    pub systematic: Systematic,
 }
 
 impl Diagnosis {
@@ -178,7 +182,7 @@ impl Diagnosis {
 
 /// The threshold of the w-test (`tau_dof = None`) or of the τ-test with `f` degrees of freedom, at
 /// two-sided level `p` per reading.
-fn threshold(p: f64, tau_dof: Option<usize>) -> f64 {
+pub(crate) fn threshold(p: f64, tau_dof: Option<usize>) -> f64 {
     let q = 1.0 - p / 2.0;
     match tau_dof {
         None => Normal::standard().inverse_cdf(q),
@@ -277,6 +281,7 @@ pub fn diagnose(
             tested,
         },
         chi_square,
+        systematic: Systematic::default(),
     }
 }
 

@@ -4,6 +4,7 @@ use bezoutian::BezoutianError;
 use platform_model::{ClampedPair, Leg, ModelError, Num};
 
 use crate::diagnosis::Suspect;
+use crate::systematic::{Cluster, Pattern};
 use thiserror::Error;
 
 /// Why a calibration could not be carried out.
@@ -132,6 +133,41 @@ pub enum SolveError {
         /// The false-alarm rate.
         alpha: f64,
     },
+    /// The residuals of the best fit carry a systematic pattern (a re-homed encoder, a scale
+    /// error, backlash, drift) that the model does not: [`crate::systematic`].
+    #[error(
+        "the readings carry a systematic fault that the model does not: {pattern} (significant at a false-alarm rate of {} per calibration: |statistic| above {:.2} over {tests} patterns tested){}; re-measure the pairs it affects (rejecting readings as outliers would hide it, not remove it)",
+        Num(*.alpha), .threshold, patterns_suffix(.others)
+    )]
+    Systematic {
+        /// The strongest pattern: its cause, leg(s), size and where it starts.
+        pattern: Pattern,
+        /// The other significant patterns (other causes or legs), strongest first.
+        others: Vec<Pattern>,
+        /// |statistic| above which a pattern is significant.
+        threshold: f64,
+        /// The family-wise false-alarm rate.
+        alpha: f64,
+        /// Patterns tested.
+        tests: usize,
+    },
+    /// The readings flagged as outliers are not isolated: they share one leg, or one pair block,
+    /// and one sign, as a systematic fault's would.
+    #[error(
+        "{} readings disagree with the others beyond the noise (normalised residual above {:.2}, a false-alarm rate of {} per calibration), but they are not isolated: all {}: {}; a systematic fault ({}), which rejecting them as outliers would hide, not remove: re-measure",
+        .outliers.len(), .threshold, Num(*.alpha), .cluster, list(.outliers), .cluster.cause()
+    )]
+    ClusteredOutliers {
+        /// The readings, worst first (with `--reject-outliers`: those rejected, in order, and the
+        /// next one).
+        outliers: Vec<Suspect>,
+        /// What they share.
+        cluster: Cluster,
+        /// The threshold of the normalised residual.
+        threshold: f64,
+        /// The false-alarm rate.
+        alpha: f64,
+    },
     /// The best fit is implausibly far from the nominal.
     #[error(
         "the best fit is {} mm (RMS over the points, after rigid alignment) from the nominal, more than {} mm: it is not a plausible calibration of this robot (wrong nominal, or a nominal far rougher than stated: give its error)",
@@ -243,6 +279,20 @@ fn suspects_suffix(s: &[Suspect]) -> String {
     } else {
         format!("; the readings it agrees with least: {}", list(s))
     }
+}
+
+fn patterns_suffix(p: &[Pattern]) -> String {
+    if p.is_empty() {
+        return String::new();
+    }
+    let v: Vec<String> = p.iter().take(MAX_NAMED).map(|p| p.to_string()).collect();
+    let more = p.len().saturating_sub(MAX_NAMED);
+    let more = if more > 0 {
+        format!(" and {more} more")
+    } else {
+        String::new()
+    };
+    format!("; also: {}{more}", v.join("; "))
 }
 
 fn unit_hint(factor: Option<(f64, &'static str)>, readings: bool) -> String {

@@ -97,6 +97,7 @@ mod plan;
 pub mod stage1;
 pub mod stage2;
 pub mod stage3;
+pub mod systematic;
 
 pub use calibrate::{
     Alternative, BranchReport, Calibration, CalibrationOptions, Candidate, CandidateId, Origin,

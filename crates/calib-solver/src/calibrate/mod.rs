@@ -430,6 +430,11 @@ pub fn calibrate_unchecked(
             let Some(worst) = cal.diagnosis.outliers().first().map(|s| (*s).clone()) else {
                 break;
             };
+            // only isolated readings are rejected: never a systematic pattern or a cluster
+            if let Some(e) = systematic_refusal(&cal, &rejected, &worst) {
+                cal.refusal = Some(e);
+                break;
+            }
             rejected.push(worst);
             let rows: Vec<usize> = rejected.iter().map(|s| s.row).collect();
             cal = fit(&nominal_h, m, model.excluding(&rows), opts)?;
@@ -437,6 +442,26 @@ pub fn calibrate_unchecked(
         cal.rejected = rejected;
     }
     Ok(cal)
+}
+
+/// Why the reading `worst` must not be rejected after `rejected`: the fit carries a systematic
+/// pattern (the refusal already says so, or the residual test took precedence), or `worst` and
+/// the readings rejected before it cluster ([`crate::systematic::cluster`]).
+fn systematic_refusal(cal: &Calibration, rejected: &[Suspect], worst: &Suspect) -> Option<SolveError> {
+    if !cal.diagnosis.systematic.patterns.is_empty()
+        || matches!(cal.refusal, Some(SolveError::ClusteredOutliers { .. }))
+    {
+        return cal.refusal.clone();
+    }
+    let mut all = rejected.to_vec();
+    all.push(worst.clone());
+    let cluster = crate::systematic::cluster(&all)?;
+    Some(SolveError::ClusteredOutliers {
+        outliers: all,
+        cluster,
+        threshold: cal.diagnosis.outlier_test.threshold,
+        alpha: cal.diagnosis.outlier_test.false_alarm_rate,
+    })
 }
 
 /// Phases 1–5 on `model` (which may leave rejected readings out).
@@ -507,7 +532,7 @@ fn fit(
     } else {
         SigmaSource::Given
     };
-    let diagnosis = diagnose(
+    let mut diagnosis = diagnose(
         &model,
         &candidates[0].params,
         &best_cov,
@@ -515,6 +540,8 @@ fn fit(
         source,
         &opts.diagnosis,
     );
+    diagnosis.systematic =
+        crate::systematic::test(&model, m, &candidates[0].params, sigma, &diagnosis);
     /// Condition numbers of the information matrix above this are warned about: a well-planned
     /// session has 1e5..1e8, a nearly degenerate one (two legs alike, poses too close) 1e12 and
     /// more, where some combination of parameters is determined only to millimetres even

@@ -58,10 +58,12 @@ pub(super) fn predicted_error(cov: &Covariance, model: &LengthModel, sigma: f64)
     s.rms_base().max(s.rms_platform())
 }
 
-/// What the best fit says about the data, in order of precedence: a residual the data cannot
-/// come from; with σ given, a residual that contradicts σ (χ²); readings that disagree with the
-/// others (the outlier test) unless they were rejected; a fit that does not determine the robot
-/// usefully (`predicted`, its [`predicted_error`], above [`CalibrationOptions::max_std_mm`]); a fit
+/// What the best fit says about the data, in order of precedence: a systematic pattern
+/// ([`crate::systematic`]; before the residual test when the pattern explains the excess); a
+/// residual the data cannot come from; with σ given, a residual that contradicts σ (χ²);
+/// readings that disagree with the others (the outlier test; clustered on one leg or block with
+/// one sign, a systematic fault) unless they were rejected; a fit that does not determine the
+/// robot usefully (`predicted`, its [`predicted_error`], above [`CalibrationOptions::max_std_mm`]); a fit
 /// implausibly far from the nominal. `None` if the calibration can be used.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn verdict(
@@ -82,6 +84,19 @@ pub(super) fn verdict(
             .collect()
     };
     let limit = residual_limit(opts);
+    // a systematic pattern first, unless the misfit is more than it explains
+    if let Some((p, others)) = diagnosis.systematic.patterns.split_first()
+        && !best.rms.is_nan()
+        && (best.rms <= limit || p.rms_after_mm <= limit)
+    {
+        return Some(SolveError::Systematic {
+            pattern: p.clone(),
+            others: others.to_vec(),
+            threshold: diagnosis.systematic.threshold,
+            alpha: diagnosis.systematic.false_alarm_rate,
+            tests: diagnosis.systematic.tests,
+        });
+    }
     if best.rms.is_nan() || best.rms > limit {
         return Some(SolveError::NoFit {
             rms: best.rms,
@@ -104,8 +119,17 @@ pub(super) fn verdict(
     }
     let outliers = diagnosis.outliers();
     if !outliers.is_empty() {
+        let outliers: Vec<_> = outliers.into_iter().cloned().collect();
+        if let Some(cluster) = crate::systematic::cluster(&outliers) {
+            return Some(SolveError::ClusteredOutliers {
+                outliers,
+                cluster,
+                threshold: diagnosis.outlier_test.threshold,
+                alpha: diagnosis.outlier_test.false_alarm_rate,
+            });
+        }
         return Some(SolveError::Outliers {
-            outliers: outliers.into_iter().cloned().collect(),
+            outliers,
             threshold: diagnosis.outlier_test.threshold,
             alpha: diagnosis.outlier_test.false_alarm_rate,
         });
