@@ -1,30 +1,17 @@
-//! The JSON the commands print with `--json`: every schema is a `#[derive(Serialize)]` type here,
-//! so the contract of `shared/design/formats.md` (required keys, and the extensions we add) lives
-//! in one place. Leg numbers are 1-based, lengths in mm, angles in degrees.
+//! The report of a calibration (`calibrate --json`).
 
 use std::collections::BTreeMap;
 
-use calib_solver::diagnosis::{SigmaSource, Suspect};
-use calib_solver::stage1::{PairRoots, PairSolution, PairStage1, RootKind, Stage1Root};
-use calib_solver::stage3::{PointStd, Termination};
-use calib_solver::{Calibration, Candidate, Origin, Plan};
-use nalgebra::Vector3;
 use platform_model::{Geometry, Leg, LegSet, Quantity};
 use serde::Serialize;
 
-/// A point as `[x, y, z]`.
-pub type Point = [f64; 3];
-
-fn p3(v: &Vector3<f64>) -> Point {
-    [v.x, v.y, v.z]
-}
+use super::{Point, degrees, p3};
+use crate::diagnosis::{SigmaSource, Suspect};
+use crate::stage3::{PointStd, Termination};
+use crate::{Calibration, Candidate, Origin};
 
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
-}
-
-fn degrees(a: &[f64]) -> Vec<f64> {
-    a.iter().map(|x| x.to_degrees()).collect()
 }
 
 /// Pose angles (degrees) keyed by pair label `"i-k"` as written in the measurement file.
@@ -37,7 +24,27 @@ fn angles_by_pair(cal: &Calibration, angles: &[Vec<f64>]) -> BTreeMap<String, Ve
         .collect()
 }
 
-/// `calibrate --json`.
+/// `calibrate --json`: the verdict, the diagnosis and every candidate with its standard
+/// deviations.
+///
+/// ```
+/// use calib_solver::report::CalibrationReport;
+/// use calib_solver::{CalibrationOptions, calibrate};
+/// use platform_model::{Noise, Protocol, REFERENCE_ANGLES_DEG, builtin, simulate};
+/// let truth = builtin("nategh-agheli-2009-measured").unwrap();
+/// let nominal = builtin("nategh-agheli-2009").unwrap();
+/// let noise = Noise::Uniform { amplitude: 0.001 };
+/// let m = simulate(&truth, &Protocol::paper(&REFERENCE_ANGLES_DEG, noise, 1)).unwrap().measurements;
+/// let cal = calibrate(&nominal, &m, &CalibrationOptions::default()).unwrap();
+/// let user = cal.best_in_user_frames(&nominal, "calibrated").unwrap();
+/// let report = CalibrationReport::new(&cal, Some(&user), None);
+/// assert!(report.accepted && report.refusal.is_none());
+/// assert_eq!(report.candidates.len(), cal.candidates.len());
+/// assert_eq!(report.candidates[0].rank, 1);
+/// // pairs (1,k) do not identify a₁: null in the home frame, kept from the nominal
+/// assert!(report.candidates[0].home_frame.base[0].is_none());
+/// assert_eq!(report.not_identified[0], "base[0]");
+/// ```
 #[derive(Debug, Serialize)]
 pub struct CalibrationReport {
     /// σ of one measurement (mm).
@@ -438,346 +445,4 @@ impl CalibrationReport {
                 .collect(),
         }
     }
-}
-
-/// `roots --json`.
-#[derive(Debug, Serialize)]
-pub struct RootsReport {
-    /// One entry per pair.
-    pub pairs: Vec<PairRootsReport>,
-}
-
-/// The roots of one pair.
-#[derive(Debug, Serialize)]
-pub struct PairRootsReport {
-    /// The clamped legs as written.
-    pub clamped: [Leg; 2],
-    /// The free legs.
-    pub free_legs: [Leg; 4],
-    /// `"length"` or `"reading"`.
-    pub quantity: Quantity,
-    /// Number of poses.
-    pub poses: usize,
-    /// Lengths: singular values of D.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub singular_values: Option<Vec<f64>>,
-    /// Lengths: the two pivot poses (1-based).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pivot_poses: Option<[usize; 2]>,
-    /// Lengths: the two eliminated poses (1-based).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub eliminated_poses: Option<[usize; 2]>,
-    /// Lengths: the elimination polynomial (ascending coefficients).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub polynomial: Option<Vec<f64>>,
-    /// Readings: the two planes of the four-line problem, each with its elimination.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub planes: Option<Vec<PlaneReport>>,
-    /// Lengths: every root of the elimination polynomial, as many times as its multiplicity.
-    /// Readings: the pair's four roots, each plane's ±τ (real or complex).
-    pub roots: Vec<RootReport>,
-    /// Largest angle difference to the closed-form route (radians).
-    pub closed_form_agreement_rad: Option<f64>,
-}
-
-/// One plane of a pair of readings.
-#[derive(Debug, Serialize)]
-pub struct PlaneReport {
-    /// The pencil parameter of the plane (complex for a complex plane).
-    pub pencil: Complex,
-    /// Whether the plane is real.
-    pub real: bool,
-    /// Offsets of the free legs where their lines meet the plane (mm).
-    pub offsets_mm: Option<[f64; 4]>,
-    /// Why a real plane gives no solution.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub failure: Option<String>,
-    /// Its Bézoutian elimination.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub elimination: Option<EliminationReport>,
-}
-
-/// One Bézoutian elimination.
-#[derive(Debug, Serialize)]
-pub struct EliminationReport {
-    /// Singular values of D(ρ).
-    pub singular_values: Vec<f64>,
-    /// The two pivot poses (1-based).
-    pub pivot_poses: [usize; 2],
-    /// The two eliminated poses (1-based).
-    pub eliminated_poses: [usize; 2],
-    /// The elimination polynomial (ascending coefficients).
-    pub polynomial: Vec<f64>,
-    /// Every root, as many times as its multiplicity.
-    pub roots: Vec<RootReport>,
-}
-
-/// A complex number.
-#[derive(Debug, Serialize)]
-pub struct Complex {
-    /// Real part.
-    pub re: f64,
-    /// Imaginary part.
-    pub im: f64,
-}
-
-/// One root.
-#[derive(Debug, Serialize)]
-pub struct RootReport {
-    /// tan(θ/2) of the pair's first pose (`null` for a root of a complex plane).
-    pub t1: Option<Complex>,
-    /// Candidate, spurious or complex.
-    pub kind: RootKind,
-    /// The multiplicity of the root this entry repeats.
-    pub cluster_size: usize,
-    /// Readings: the plane (0 or 1) it belongs to.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub plane: Option<usize>,
-    /// For candidates: every pose angle.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub angles_deg: Option<Vec<f64>>,
-    /// For candidates: RMS of D − F H (mm²).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub residual: Option<f64>,
-    /// For candidates: the invariants X of the free legs (at the plane's offsets).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub x: Option<[f64; 4]>,
-    /// For candidates: the invariants Y.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub y: Option<[f64; 4]>,
-}
-
-impl RootReport {
-    fn of(r: &Stage1Root, plane: Option<usize>, rho: Option<[f64; 4]>) -> Self {
-        let at = |sol: &PairSolution| sol.invariants_at(&rho.unwrap_or([0.0; 4]));
-        RootReport {
-            t1: Some(Complex {
-                re: r.t1.re,
-                im: r.t1.im,
-            }),
-            kind: r.kind,
-            cluster_size: r.multiplicity,
-            plane,
-            angles_deg: r.solution.as_ref().map(|sol| degrees(&sol.angles)),
-            residual: r.solution.as_ref().map(|sol| sol.residual),
-            x: r.solution.as_ref().map(|sol| at(sol).0),
-            y: r.solution.as_ref().map(|sol| at(sol).1),
-        }
-    }
-
-    fn unsolved(kind: RootKind, plane: usize) -> Self {
-        RootReport {
-            t1: None,
-            kind,
-            cluster_size: 1,
-            plane: Some(plane),
-            angles_deg: None,
-            residual: None,
-            x: None,
-            y: None,
-        }
-    }
-}
-
-/// Every root of an elimination, as many times as its multiplicity.
-fn all_roots(s: &PairStage1, plane: Option<usize>) -> Vec<RootReport> {
-    s.roots
-        .iter()
-        .flat_map(|r| (0..r.multiplicity).map(move |_| RootReport::of(r, plane, s.offsets)))
-        .collect()
-}
-
-impl EliminationReport {
-    fn new(s: &PairStage1, plane: Option<usize>) -> Self {
-        EliminationReport {
-            singular_values: s.singular_values.clone(),
-            pivot_poses: [1, s.pivot + 1],
-            eliminated_poses: s.curves.map(|c| c + 1),
-            polynomial: s.polynomial.clone(),
-            roots: all_roots(s, plane),
-        }
-    }
-}
-
-impl PairRootsReport {
-    /// From one pair's stage 1.
-    pub fn new(p: &PairRoots) -> Self {
-        let poses = p.eliminations.first().map_or(0, |e| e.d.nrows());
-        let base = PairRootsReport {
-            clamped: p.pair.legs(),
-            free_legs: p.pair.free_legs(),
-            quantity: Quantity::Length,
-            poses,
-            singular_values: None,
-            pivot_poses: None,
-            eliminated_poses: None,
-            polynomial: None,
-            planes: None,
-            roots: Vec::new(),
-            closed_form_agreement_rad: p.closed_form_agreement,
-        };
-        if p.planes.is_empty() {
-            let e = p.eliminations.first();
-            return PairRootsReport {
-                singular_values: e.map(|e| e.singular_values.clone()),
-                pivot_poses: e.map(|e| [1, e.pivot + 1]),
-                eliminated_poses: e.map(|e| e.curves.map(|c| c + 1)),
-                polynomial: e.map(|e| e.polynomial.clone()),
-                roots: e.map(|e| all_roots(e, None)).unwrap_or_default(),
-                ..base
-            };
-        }
-        // readings: each real plane's elimination belongs to it in order
-        let mut elims = p.eliminations.iter();
-        let mut planes = Vec::new();
-        let mut roots = Vec::new();
-        for (i, pl) in p.planes.iter().enumerate() {
-            let e = (pl.offsets.is_some() && pl.failure.is_none())
-                .then(|| elims.next())
-                .flatten();
-            match e {
-                Some(e) => {
-                    let own: Vec<RootReport> = all_roots(e, Some(i))
-                        .into_iter()
-                        .filter(|r| r.kind != RootKind::Spurious)
-                        .collect();
-                    roots.extend(own);
-                }
-                None => {
-                    let kind = if pl.real {
-                        RootKind::Spurious
-                    } else {
-                        RootKind::Complex
-                    };
-                    roots.extend([RootReport::unsolved(kind, i), RootReport::unsolved(kind, i)]);
-                }
-            }
-            planes.push(PlaneReport {
-                pencil: Complex {
-                    re: pl.pencil.re,
-                    im: pl.pencil.im,
-                },
-                real: pl.real,
-                offsets_mm: pl.offsets,
-                failure: pl.failure.as_ref().map(|f| f.to_string()),
-                elimination: e.map(|e| EliminationReport::new(e, Some(i))),
-            });
-        }
-        PairRootsReport {
-            quantity: Quantity::Reading,
-            planes: Some(planes),
-            roots,
-            ..base
-        }
-    }
-}
-
-/// `plan --json`.
-#[derive(Debug, Serialize)]
-pub struct PlanReport {
-    /// Half-width of the uniform noise (mm).
-    pub noise_amplitude_mm: f64,
-    /// σ (mm).
-    pub sigma_mm: f64,
-    /// Per pair.
-    pub pairs: Vec<PairPlanReport>,
-    /// Predicted standard deviations (Cramér–Rao at the nominal).
-    pub predicted_std_mm: PredictedReport,
-    /// `"length"` or `"reading"`.
-    pub quantity: Quantity,
-    /// The stroke margin kept for the nominal's error (mm).
-    pub stroke_margin_mm: f64,
-    /// Robots within the nominal's error the plan was checked to run on.
-    pub checked_robots: usize,
-    /// What the user should know.
-    pub warnings: Vec<String>,
-}
-
-/// One pair of a plan.
-#[derive(Debug, Serialize)]
-pub struct PairPlanReport {
-    /// The clamped legs.
-    pub clamped: [Leg; 2],
-    /// Reachable angles (degrees).
-    pub reachable_deg: [f64; 2],
-    /// Which legs limit the reachable interval.
-    pub limited_by_legs: [Option<Leg>; 2],
-    /// Recommended angles (degrees).
-    pub angles_deg: Vec<f64>,
-    /// The leg to drive.
-    pub driven: Leg,
-    /// The lengths to command (mm).
-    pub lengths_mm: Vec<f64>,
-    /// Whether each length is one pose.
-    pub monotonic: bool,
-    /// Predicted σ of each pose angle (degrees).
-    pub predicted_angle_std_deg: Option<Vec<f64>>,
-}
-
-/// Predicted standard deviations of a plan.
-#[derive(Debug, Serialize)]
-pub struct PredictedReport {
-    /// σ of a₁..a₆.
-    pub base: Vec<Option<Point>>,
-    /// σ of b₁..b₆.
-    pub platform: Vec<Point>,
-    /// RMS σ of the base points.
-    pub rms_base: f64,
-    /// RMS σ of the platform points.
-    pub rms_platform: f64,
-    /// σ of the offsets (readings; `null` where not estimated).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub offsets: Option<Vec<Option<f64>>>,
-    /// RMS σ of the estimated offsets.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub rms_offsets: Option<f64>,
-}
-
-impl PlanReport {
-    /// From a plan.
-    pub fn new(p: &Plan, noise: f64) -> Self {
-        PlanReport {
-            noise_amplitude_mm: noise,
-            sigma_mm: p.sigma,
-            pairs: p
-                .pairs
-                .iter()
-                .enumerate()
-                .map(|(i, pp)| PairPlanReport {
-                    clamped: pp.pair.legs(),
-                    reachable_deg: [pp.reachable.lo.to_degrees(), pp.reachable.hi.to_degrees()],
-                    limited_by_legs: [pp.reachable.lo_leg, pp.reachable.hi_leg],
-                    angles_deg: degrees(&pp.angles),
-                    driven: pp.driven,
-                    lengths_mm: pp.lengths.clone(),
-                    monotonic: pp.monotonic,
-                    predicted_angle_std_deg: p.predicted.angles.get(i).map(|a| degrees(a)),
-                })
-                .collect(),
-            predicted_std_mm: PredictedReport {
-                base: p
-                    .predicted
-                    .base
-                    .iter()
-                    .map(|b| b.as_ref().map(p3))
-                    .collect(),
-                platform: p.predicted.platform.iter().map(p3).collect(),
-                rms_base: p.predicted.rms_base(),
-                rms_platform: p.predicted.rms_platform(),
-                offsets: (p.quantity == Quantity::Reading).then(|| p.predicted.offsets.to_vec()),
-                rms_offsets: p.predicted.rms_offsets(),
-            },
-            quantity: p.quantity,
-            stroke_margin_mm: p.stroke_margin_mm,
-            checked_robots: p.checked_robots,
-            warnings: p.warnings.clone(),
-        }
-    }
-}
-
-/// Pretty JSON text of a report, with a newline.
-pub fn to_text<T: Serialize>(v: &T) -> String {
-    // serialising these types cannot fail: every map key is a string and every value a plain
-    // number, string, list or struct (non-finite floats become null)
-    serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")) + "\n"
 }
