@@ -278,9 +278,14 @@ pub(crate) struct SimulateArgs {
     /// The true robot: a robot file or `builtin:NAME`.
     #[arg(long, value_name = "ROBOT")]
     pub(crate) robot: String,
-    /// The protocol file: noise, seed and the poses of each clamped pair.
+    /// The protocol file: noise, seed and the poses of each clamped pair (and the faults of its
+    /// `[faults]` table, if any).
     #[arg(long, value_name = "PROTOCOL")]
     pub(crate) protocol: PathBuf,
+    /// Faults to plant (a file with a `[faults]` table: re-homing, scale, backlash, drift,
+    /// temperature steps, unmodelled joints; docs/formats.md), added to the protocol's.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) faults: Option<PathBuf>,
     /// Where to write the measurement file (written only if the simulation succeeds).
     #[arg(short = 'o', long = "output", value_name = "MEASUREMENTS")]
     pub(crate) output: PathBuf,

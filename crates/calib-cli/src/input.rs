@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use platform_model::{
-    FileWarning, Geometry, Measurements, ModelError, ParseOptions, Protocol, RobotFile,
-    parse_measurements, parse_protocol, parse_robot_file,
+    Faults, FaultyProtocol, FileWarning, Geometry, Measurements, ModelError, ParseOptions,
+    Protocol, RobotFile, parse_faults_file, parse_measurements, parse_protocol,
+    parse_protocol_with_faults, parse_robot_file,
 };
 
 use crate::error::CliError;
@@ -86,6 +87,24 @@ pub(crate) fn load_protocol(path: &Path) -> Result<Protocol, CliError> {
     let shown = path.display().to_string();
     let parsed = parse_protocol(&read_text(path)?, &ParseOptions::default())
         .map_err(|e| CliError::input(&shown, e))?;
+    warn(&shown, &parsed.warnings);
+    Ok(parsed.value)
+}
+
+/// Reads and validates a protocol file with its `[faults]` table (for `simulate`).
+pub(crate) fn load_faulty_protocol(path: &Path) -> Result<FaultyProtocol, CliError> {
+    let shown = path.display().to_string();
+    let parsed = parse_protocol_with_faults(&read_text(path)?, &ParseOptions::default())
+        .map_err(|e| CliError::input(&shown, e))?;
+    warn(&shown, &parsed.warnings);
+    Ok(parsed.value)
+}
+
+/// Reads a file of faults (`simulate --faults`), checked against the protocol.
+pub(crate) fn load_faults(path: &Path, protocol: &Protocol) -> Result<Faults, CliError> {
+    let shown = path.display().to_string();
+    let parsed =
+        parse_faults_file(&read_text(path)?, protocol).map_err(|e| CliError::input(&shown, e))?;
     warn(&shown, &parsed.warnings);
     Ok(parsed.value)
 }

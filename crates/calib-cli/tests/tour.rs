@@ -79,7 +79,9 @@ fn the_readme_tour_runs_as_written() {
     // the export carries the calibrated geometry, six legs of genhexkins setp lines
     let hal = std::fs::read_to_string(dir.path().join("hexapod.hal")).unwrap();
     assert_eq!(
-        hal.lines().filter(|l| l.starts_with("setp genhexkins.")).count(),
+        hal.lines()
+            .filter(|l| l.starts_with("setp genhexkins."))
+            .count(),
         36,
         "{hal}"
     );

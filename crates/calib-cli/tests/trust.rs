@@ -18,6 +18,17 @@ struct Mistake {
     args: Vec<String>,
     exit: i32,
     fragments: Vec<String>,
+    /// More runs of the same file with other arguments (e.g. `--reject-outliers`).
+    #[serde(default)]
+    also: Vec<Run>,
+}
+
+#[derive(Debug, Clone, serde::Deserialize)]
+struct Run {
+    #[serde(default)]
+    args: Vec<String>,
+    exit: i32,
+    fragments: Vec<String>,
 }
 
 fn mistakes() -> std::path::PathBuf {
@@ -39,7 +50,17 @@ fn every_mistake_in_the_corpus_is_refused_with_its_message() {
     on_disk.sort();
     assert_eq!(on_disk, expected.keys().cloned().collect::<Vec<_>>());
     let out_dir = tempfile::tempdir().unwrap();
-    for (name, m) in &expected {
+    let runs = expected.iter().flat_map(|(name, m)| {
+        let first = Run {
+            args: m.args.clone(),
+            exit: m.exit,
+            fragments: m.fragments.clone(),
+        };
+        std::iter::once(first)
+            .chain(m.also.iter().cloned())
+            .map(move |r| (name, m, r))
+    });
+    for (name, m, run) in runs {
         let path = dir.join(name);
         let before = fs::read(&path).unwrap();
         let out = out_dir.path().join(format!("{name}.out.toml"));
@@ -58,10 +79,10 @@ fn every_mistake_in_the_corpus_is_refused_with_its_message() {
             "-o",
             s(&out),
         ];
-        args.extend(m.args.iter().map(String::as_str));
+        args.extend(run.args.iter().map(String::as_str));
         let o = gough_calib(&args);
-        let err = assert_fails(&o, m.exit);
-        if m.exit == 1 {
+        let err = assert_fails(&o, run.exit);
+        if run.exit == 1 {
             // a refusal still prints the whole report, ending with why
             assert!(
                 stdout(&o).contains("\nREFUSED: "),
@@ -69,8 +90,12 @@ fn every_mistake_in_the_corpus_is_refused_with_its_message() {
                 stdout(&o)
             );
         }
-        for f in &m.fragments {
-            assert!(err.contains(f.as_str()), "{name}: expected `{f}` in: {err}");
+        for f in &run.fragments {
+            assert!(
+                err.contains(f.as_str()),
+                "{name} {:?}: expected `{f}` in: {err}",
+                run.args
+            );
         }
         assert!(
             err.contains(name.as_str()),

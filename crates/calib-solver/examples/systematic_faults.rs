@@ -140,7 +140,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let paper = std::env::var_os("PAPER").is_some();
     println!(
         "{} protocol, {seeds} seeds",
-        if paper { "paper (4 pairs (1,k), lengths)" } else { "full-model (6 pairs, readings)" }
+        if paper {
+            "paper (4 pairs (1,k), lengths)"
+        } else {
+            "full-model (6 pairs, readings)"
+        }
     );
     println!(
         "{:<52} {:>7} {:>8} {:>7} {:>8} {:>7} {:>8}",
@@ -186,7 +190,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         let std = cal.best_std();
                         let g = &cal.best().geometry;
                         for j in 0..6 {
-                            let mut pts = vec![(g.platform[j], truth_h.platform[j], std.platform[j])];
+                            let mut pts =
+                                vec![(g.platform[j], truth_h.platform[j], std.platform[j])];
                             if let Some(s) = std.base[j] {
                                 pts.push((g.base[j], truth_h.base[j], s));
                             }

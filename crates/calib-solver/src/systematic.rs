@@ -383,7 +383,10 @@ fn candidates(model: &LengthModel, m: &Measurements, info: &[RowInfo]) -> Vec<Ca
         })
     };
     // change points: every pose reading's session index, per leg and for all legs
-    let mut starts: Vec<&RowInfo> = info.iter().filter(|i| i.used && i.block.is_some()).collect();
+    let mut starts: Vec<&RowInfo> = info
+        .iter()
+        .filter(|i| i.used && i.block.is_some())
+        .collect();
     starts.sort_by_key(|i| i.t);
     for leg in model.identified_legs().iter() {
         let set = LegSet::of(&[leg]);
@@ -406,7 +409,13 @@ fn candidates(model: &LengthModel, m: &Measurements, info: &[RowInfo]) -> Vec<Ca
             cause: Cause::Backlash,
             legs: set,
             start: None,
-            g: pattern(&|i| if i.leg == leg { 0.5 * direction(i) } else { 0.0 }),
+            g: pattern(&|i| {
+                if i.leg == leg {
+                    0.5 * direction(i)
+                } else {
+                    0.0
+                }
+            }),
         });
         out.push(Candidate {
             cause: Cause::Drift,

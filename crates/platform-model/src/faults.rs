@@ -333,9 +333,13 @@ impl Faults {
                     point(from)?;
                     finite_size(&at("size"), *size_mm, f64::NEG_INFINITY)?;
                 }
-                Fault::Scale { error, .. } => {
-                    in_range(&at("error"), *error, -MAX_SCALE, MAX_SCALE, "relative scale errors")?
-                }
+                Fault::Scale { error, .. } => in_range(
+                    &at("error"),
+                    *error,
+                    -MAX_SCALE,
+                    MAX_SCALE,
+                    "relative scale errors",
+                )?,
                 Fault::Backlash { size_mm, .. } => finite_size(&at("size"), *size_mm, 0.0)?,
                 Fault::Drift { mm_per_pose, .. } => {
                     finite_size(&at("rate"), *mm_per_pose, f64::NEG_INFINITY)?
@@ -354,9 +358,7 @@ impl Faults {
                         )?;
                     }
                 }
-                Fault::Clearance { radius_mm, .. } => {
-                    finite_size(&at("radius"), *radius_mm, 0.0)?
-                }
+                Fault::Clearance { radius_mm, .. } => finite_size(&at("radius"), *radius_mm, 0.0)?,
                 Fault::Deflection { mm_per_newton, .. } => {
                     finite_size(&at("compliance"), *mm_per_newton, 0.0)?
                 }
@@ -598,14 +600,7 @@ impl Machine {
         }
         let q = pose.apply(&load.point);
         let mq = q.cross(&load.force);
-        let rhs = -Vector6::new(
-            load.force.x,
-            load.force.y,
-            load.force.z,
-            mq.x,
-            mq.y,
-            mq.z,
-        );
+        let rhs = -Vector6::new(load.force.x, load.force.y, load.force.z, mq.x, mq.y, mq.z);
         let sv = m.singular_values();
         let condition = sv.max() / sv.min();
         let singular = || ModelError::SingularStatics {

@@ -87,6 +87,13 @@ pub mod strategies;
 pub use builtin::{BUILTINS, Builtin, BuiltinEntry, BuiltinList, SymmetricHexapod, builtin};
 pub use compare::{ShapeDifference, ShapeDifferenceReport, Side};
 pub use error::{KeyProblem, ModelError, PoseSpec};
+pub use faults::{
+    Directions, Effect, Fault, Faults, FaultySimulation, JointEnd, Load, MAX_SCALE, MAX_TILT_DEG,
+    Machine, SessionPoint, directions, simulate_with_faults,
+};
+pub use files::faults::{
+    FaultyProtocol, parse_faults_file, parse_protocol_with_faults, write_faults,
+};
 pub use files::measurements::{
     Measurements, PairMeasurements, Quantity, parse_measurements, write_measurements,
 };
@@ -98,11 +105,6 @@ pub use files::robot::{
     MAX_RFC3339_SECONDS, Provenance, ProvenanceInput, RobotFile, parse_robot, parse_robot_file,
     rfc3339_utc, sha256_hex, write_robot, write_robot_file,
 };
-pub use faults::{
-    Directions, Effect, Fault, FaultySimulation, Faults, JointEnd, Load, MAX_SCALE, MAX_TILT_DEG,
-    Machine, SessionPoint, directions, simulate_with_faults,
-};
-pub use files::faults::{FaultyProtocol, parse_protocol_with_faults, write_faults};
 pub use files::{FileWarning, MAX_LENGTH_MM, ParseOptions, Parsed};
 pub use frame::{HomeFrame, HomeGeometry};
 pub use geometry::{COINCIDENCE_TOLERANCE_MM, Geometry, ROTATION_TOLERANCE};

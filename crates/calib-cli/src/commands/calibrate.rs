@@ -563,6 +563,22 @@ fn write_diagnosis(cal: &Calibration, out: &mut dyn Write) -> io::Result<()> {
             }
         )?;
     }
+    let sys = &d.systematic;
+    writeln!(
+        out,
+        "systematic-fault tests: {} patterns (steps, scale, backlash, drift), |statistic| > {:.2} significant (false-alarm rate {} per calibration){}",
+        sys.tests,
+        sys.threshold,
+        sys.false_alarm_rate,
+        if sys.patterns.is_empty() {
+            ": none found"
+        } else {
+            ":"
+        }
+    )?;
+    for p in &sys.patterns {
+        writeln!(out, "  SYSTEMATIC: {p}")?;
+    }
     for s in &cal.rejected {
         writeln!(
             out,

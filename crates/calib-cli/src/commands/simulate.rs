@@ -5,8 +5,8 @@ use std::io::{self, Write};
 use std::path::PathBuf;
 
 use platform_model::{
-    Measurements, ModelError, Noise, ParseOptions, Simulation, parse_measurements, simulate,
-    write_measurements,
+    Faults, Measurements, ModelError, Noise, ParseOptions, Simulation, parse_measurements,
+    simulate_with_faults, write_faults, write_measurements,
 };
 
 use super::{Command, OutputFile};
@@ -22,6 +22,8 @@ pub(crate) struct Config {
     robot: RobotSpec,
     /// The protocol file.
     protocol: PathBuf,
+    /// A file of faults to plant, besides the protocol's `[faults]`.
+    faults: Option<PathBuf>,
     /// The measurement file to write.
     output: PathBuf,
 }
@@ -42,11 +44,14 @@ impl Command for Config {
         let config = Config {
             robot: RobotSpec::new(&args.robot),
             protocol: args.protocol.clone(),
+            faults: args.faults.clone(),
             output: args.output.clone(),
         };
+        let mut inputs = vec![&config.protocol];
+        inputs.extend(config.faults.as_ref());
         output::ensure_not_input(
             &config.output,
-            &input::input_files(&[&config.robot], &[&config.protocol]),
+            &input::input_files(&[&config.robot], &inputs),
         )?;
         Ok(config)
     }
@@ -55,11 +60,34 @@ impl Command for Config {
     /// with a zero angle or a repeated pose would not give one).
     fn compute(&self) -> Result<Report, CliError> {
         let robot = self.robot.load()?;
-        let protocol = input::load_protocol(&self.protocol)?;
-        let protocol_path = self.protocol.display().to_string();
-        let sim = simulate(&robot, &protocol)
-            .map_err(|e| blame_simulation(&self.robot.to_string(), &protocol_path, e))?;
-        let header = header(self, robot.name(), protocol.noise, protocol.seed, &sim);
+        let faulty = input::load_faulty_protocol(&self.protocol)?;
+        let protocol = &faulty.protocol;
+        let mut faults = faulty.faults.clone();
+        let mut faults_path = self.protocol.display().to_string();
+        if let Some(path) = &self.faults {
+            let more = input::load_faults(path, protocol)?;
+            faults_path = path.display().to_string();
+            faults.faults.extend(more.faults);
+            faults.load = more.load.or(faults.load);
+            faults
+                .validate(protocol)
+                .map_err(|e| CliError::input(&faults_path, e))?;
+        }
+        let sim = simulate_with_faults(&robot, protocol, &faults)
+            .map_err(|e| match e {
+                // a joint at its singularity or singular statics come from the faults planted
+                ModelError::UJointSingular { .. } | ModelError::SingularStatics { .. } => {
+                    CliError::input(&faults_path, e)
+                }
+                _ => blame_simulation(
+                    &self.robot.to_string(),
+                    &self.protocol.display().to_string(),
+                    e,
+                ),
+            })?
+            .simulation;
+        let mut header = header(self, robot.name(), protocol.noise, protocol.seed, &sim);
+        header.extend(planted(&faults));
         let lines: Vec<&str> = header.iter().map(String::as_str).collect();
         let text = write_measurements(&sim.measurements, &lines);
         let measurements = parse_measurements(&text, &ParseOptions::default())
@@ -118,6 +146,22 @@ fn inconsistent(config: &Config, e: ModelError) -> CliError {
             "the protocol does not give a valid measurement file (pair[i].poses[j] is pose j of pair block i): {e}"
         ),
     }
+}
+
+/// The header lines that say what faults were planted (none without faults).
+fn planted(faults: &Faults) -> Vec<String> {
+    if faults.is_empty() {
+        return Vec::new();
+    }
+    let mut lines = vec!["planted faults (as simulated):".to_string()];
+    let table = write_faults(faults);
+    lines.extend(
+        table
+            .lines()
+            .filter(|l| !l.is_empty())
+            .map(|l| format!("  {l}")),
+    );
+    lines
 }
 
 fn header(config: &Config, name: &str, noise: Noise, seed: u64, sim: &Simulation) -> Vec<String> {

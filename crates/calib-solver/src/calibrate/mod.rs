@@ -447,7 +447,11 @@ pub fn calibrate_unchecked(
 /// Why the reading `worst` must not be rejected after `rejected`: the fit carries a systematic
 /// pattern (the refusal already says so, or the residual test took precedence), or `worst` and
 /// the readings rejected before it cluster ([`crate::systematic::cluster`]).
-fn systematic_refusal(cal: &Calibration, rejected: &[Suspect], worst: &Suspect) -> Option<SolveError> {
+fn systematic_refusal(
+    cal: &Calibration,
+    rejected: &[Suspect],
+    worst: &Suspect,
+) -> Option<SolveError> {
     if !cal.diagnosis.systematic.patterns.is_empty()
         || matches!(cal.refusal, Some(SolveError::ClusteredOutliers { .. }))
     {

@@ -8,6 +8,7 @@ use serde::Serialize;
 use super::{Point, degrees, p3};
 use crate::diagnosis::{SigmaSource, Suspect};
 use crate::stage3::{PointStd, Termination};
+use crate::systematic::{Cause, Pattern, Systematic};
 use crate::{Calibration, Candidate, Origin};
 
 fn finite(x: f64) -> Option<f64> {
@@ -82,6 +83,10 @@ pub struct CalibrationReport {
     pub outlier_test: OutlierTestReport,
     /// The χ² test of the residual against σ, when σ is given.
     pub chi_square: Option<ChiSquareReport>,
+    /// The significant systematic patterns of the fit, strongest first ([`crate::systematic`]);
+    /// absent when there is none (so that earlier readers see the same keys).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub systematic_faults: Vec<SystematicReport>,
     /// The exact-fit alternative nearest the nominal after the best.
     pub nearest_alternative: Option<AlternativeReport>,
     /// Every candidate, best first.
@@ -117,6 +122,67 @@ impl ReadingReport {
             normalized_residual: s.normalized,
             redundancy: s.redundancy,
             flagged: s.normalized.abs() > threshold,
+        }
+    }
+}
+
+/// One significant systematic pattern ([`crate::systematic::Pattern`]).
+#[derive(Debug, Serialize)]
+pub struct SystematicReport {
+    /// `"rehome"`, `"common_step"`, `"scale"`, `"backlash"` or `"drift"`.
+    pub cause: Cause,
+    /// The legs it affects, 1..6.
+    pub legs: Vec<Leg>,
+    /// Its estimated size, in `unit`.
+    pub size: f64,
+    /// The standard deviation of the size.
+    pub size_std: f64,
+    /// `"mm"` (steps, backlash), `"relative"` (scale) or `"mm per pose"` (drift).
+    pub unit: &'static str,
+    /// Where it starts (steps): the pair `"i-k"` and the pose from 1; `null` otherwise.
+    pub start: Option<StartReport>,
+    /// Its test statistic (z with σ given, τ with σ estimated).
+    pub statistic: f64,
+    /// |statistic| above which a pattern is significant.
+    pub threshold: f64,
+    /// The family-wise false-alarm rate per calibration.
+    pub false_alarm_rate: f64,
+    /// Patterns tested (the Bonferroni count).
+    pub patterns_tested: usize,
+    /// The pattern in words.
+    pub message: String,
+}
+
+/// Where a systematic pattern starts.
+#[derive(Debug, Serialize)]
+pub struct StartReport {
+    /// `"i-k"` as written in the measurement file.
+    pub pair: String,
+    /// The pose within its block, from 1.
+    pub pose: usize,
+}
+
+impl SystematicReport {
+    fn new(p: &Pattern, s: &Systematic) -> Self {
+        SystematicReport {
+            cause: p.cause,
+            legs: p.legs.iter().collect(),
+            size: p.size,
+            size_std: p.size_std,
+            unit: match p.cause {
+                Cause::Scale => "relative",
+                Cause::Drift => "mm per pose",
+                _ => "mm",
+            },
+            start: p.start.map(|st| StartReport {
+                pair: st.pair.label(),
+                pose: st.pose + 1,
+            }),
+            statistic: p.statistic,
+            threshold: s.threshold,
+            false_alarm_rate: s.false_alarm_rate,
+            patterns_tested: s.tests,
+            message: p.to_string(),
         }
     }
 }
@@ -432,6 +498,13 @@ impl CalibrationReport {
                 rms_over_sigma: c.ratio(),
                 contradicts: c.contradicts(),
             }),
+            systematic_faults: cal
+                .diagnosis
+                .systematic
+                .patterns
+                .iter()
+                .map(|p| SystematicReport::new(p, &cal.diagnosis.systematic))
+                .collect(),
             nearest_alternative: cal.nearest_alternative.map(|a| AlternativeReport {
                 rank: a.position + 1,
                 rms_distance_to_nominal_mm: a.rms_distance_to_nominal,

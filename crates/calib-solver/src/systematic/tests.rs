@@ -226,7 +226,11 @@ fn a_scale_error_is_untestable_with_lengths_of_pairs_1_k() {
     let cal = calibrated(&m, false);
     let s = &cal.diagnosis.systematic;
     for n in 2..=6 {
-        assert!(s.untestable.contains(&(Cause::Scale, one(n))), "{:?}", s.untestable);
+        assert!(
+            s.untestable.contains(&(Cause::Scale, one(n))),
+            "{:?}",
+            s.untestable
+        );
     }
     // with readings and pairs moving leg 1 it is tested
     let m = session(&protocol(true, 4), vec![]);
@@ -251,7 +255,10 @@ fn an_isolated_outlier_is_no_pattern_and_is_still_rejected() {
         let cal = calibrated(&m, false);
         assert!(cal.diagnosis.systematic.patterns.is_empty());
         let worst = &cal.diagnosis.suspects[0];
-        assert_eq!((worst.block, worst.pose, worst.leg), (Some(1), Some(2), leg(5)));
+        assert_eq!(
+            (worst.block, worst.pose, worst.leg),
+            (Some(1), Some(2), leg(5))
+        );
         assert!(matches!(cal.check(), Err(SolveError::Outliers { .. })));
         let cal = calibrated(&m, true);
         assert!(cal.check().is_ok(), "{:?}", cal.check());
@@ -301,9 +308,15 @@ fn readings_of_one_leg_or_one_block_and_one_sign_cluster() {
     assert_eq!(cluster(&[a.clone(), suspect(5, Some(2), -0.03)]), None);
     // one block: legs 3 and 5 of pair (1,3), both reading less than the fit
     let c = cluster(&[suspect(3, Some(1), 0.02), suspect(5, Some(1), 0.04)]).unwrap();
-    assert_eq!(c.to_string(), "are in the block of pair (1,3) and read less than the fit");
+    assert_eq!(
+        c.to_string(),
+        "are in the block of pair (1,3) and read less than the fit"
+    );
     // a home reading belongs to no block
-    assert_eq!(cluster(&[suspect(3, None, 0.02), suspect(5, Some(1), 0.04)]), None);
+    assert_eq!(
+        cluster(&[suspect(3, None, 0.02), suspect(5, Some(1), 0.04)]),
+        None
+    );
 }
 
 #[test]

@@ -25,7 +25,10 @@ fn exact() -> Protocol {
 
 /// Every recorded value of a session with its block, pose (`None` at home), and session index.
 fn values(m: &Measurements) -> Vec<(Option<(usize, usize)>, usize, Leg, f64)> {
-    let mut out: Vec<_> = Leg::ALL.iter().map(|l| (None, 0, *l, m.home[l.index()])).collect();
+    let mut out: Vec<_> = Leg::ALL
+        .iter()
+        .map(|l| (None, 0, *l, m.home[l.index()]))
+        .collect();
     let mut t = 1;
     for (b, pm) in m.pairs.iter().enumerate() {
         for (i, row) in pm.poses.iter().enumerate() {
@@ -147,7 +150,11 @@ fn backlash_follows_the_direction_of_motion() {
                 let e = sim.effect.poses[bl][i][j];
                 assert_eq!(e.abs(), 0.5 * b);
                 // the sign is the direction from the leg's previous position
-                assert_eq!(e.signum(), (row[j] - prev).signum(), "leg {l} block {bl} pose {i}");
+                assert_eq!(
+                    e.signum(),
+                    (row[j] - prev).signum(),
+                    "leg {l} block {bl} pose {i}"
+                );
                 assert_eq!(e.signum(), dirs.poses[bl][i]);
                 signs[usize::from(e > 0.0)] += 1;
                 prev = row[j];
@@ -207,7 +214,10 @@ fn leg_forces_balance_the_load() {
         moment += b.cross(&(f[j] * l));
     }
     // thousands of newtons balanced to rounding (moments of ~1e6 N·mm)
-    assert!(force.norm() < 1e-8 && moment.norm() < 1e-5, "{force} {moment}");
+    assert!(
+        force.norm() < 1e-8 && moment.norm() < 1e-5,
+        "{force} {moment}"
+    );
     // gravity alone on the centre of a level platform compresses every leg
     let down = Load {
         force: Vector3::new(0.0, 0.0, -1000.0),
@@ -244,12 +254,18 @@ fn clearance_jumps_with_the_sign_of_the_force_and_is_bounded_by_the_radius() {
                 let e = sim.effect.poses[b][i][l.index()];
                 // two joints, each c along the force: ±2c exactly, never more
                 assert!(e.abs() <= 2.0 * c + 1e-12);
-                assert!((e - 2.0 * c * forces[l.index()].signum()).abs() < 1e-12, "{e}");
+                assert!(
+                    (e - 2.0 * c * forces[l.index()].signum()).abs() < 1e-12,
+                    "{e}"
+                );
                 signs[usize::from(e > 0.0)] += 1;
             }
         }
     }
-    assert!(signs[0] > 0 && signs[1] > 0, "the load must change sign: {signs:?}");
+    assert!(
+        signs[0] > 0 && signs[1] > 0,
+        "the load must change sign: {signs:?}"
+    );
 }
 
 #[test]
@@ -325,7 +341,13 @@ fn universal_joint_offsets_satisfy_the_joint_constraints() {
         let m = Machine::new(&g, &f).unwrap();
         let sim = simulate_with_faults(&g, &exact(), &f).unwrap();
         let mut spread = (f64::INFINITY, f64::NEG_INFINITY);
-        for (pm, angles) in sim.simulation.measurements.pairs.iter().zip(&sim.simulation.angles) {
+        for (pm, angles) in sim
+            .simulation
+            .measurements
+            .pairs
+            .iter()
+            .zip(&sim.simulation.angles)
+        {
             for theta in angles {
                 let pose = g.pair_pose(pm.pair, *theta);
                 for j in 0..6 {
@@ -398,7 +420,9 @@ fn faults_that_do_not_fit_the_protocol_name_their_key() {
         error: 2.0,
     }]);
     assert!(matches!(
-        simulate_with_faults(&g, &exact(), &absurd).unwrap_err().key_problem(),
+        simulate_with_faults(&g, &exact(), &absurd)
+            .unwrap_err()
+            .key_problem(),
         Some(KeyProblem::OutOfRange { .. })
     ));
     // a joint axis along the leg is the joint's singularity, named as such
@@ -434,6 +458,8 @@ fn the_same_faults_and_seed_give_the_same_session() {
     assert_eq!(a, simulate_with_faults(&truth(), &noisy(9), &f).unwrap());
     assert_ne!(
         a.simulation,
-        simulate_with_faults(&truth(), &noisy(10), &f).unwrap().simulation
+        simulate_with_faults(&truth(), &noisy(10), &f)
+            .unwrap()
+            .simulation
     );
 }

@@ -299,7 +299,12 @@ fn parse_faults(raw: &RawFaults, protocol: &Protocol) -> Result<Faults, ModelErr
         out.push(Fault::UJointOffset {
             legs: legs(&key, &e.leg)?,
             end: end(&key, &e.end)?,
-            offset_mm: required(&key, "offset", e.offset, "the distance between the axes (mm)")?,
+            offset_mm: required(
+                &key,
+                "offset",
+                e.offset,
+                "the distance between the axes (mm)",
+            )?,
             axis,
         });
     }
@@ -324,7 +329,12 @@ fn parse_faults(raw: &RawFaults, protocol: &Protocol) -> Result<Faults, ModelErr
     for (key, e) in entries("tilted_sensor", &raw.tilted_sensor) {
         out.push(Fault::TiltedSensor {
             leg: one_leg(&key, &e.leg)?,
-            tilt_deg: required(&key, "tilt", e.tilt, "the sensor's angle to the leg (degrees)")?,
+            tilt_deg: required(
+                &key,
+                "tilt",
+                e.tilt,
+                "the sensor's angle to the leg (degrees)",
+            )?,
         });
     }
     let load = match &raw.load {
@@ -380,6 +390,33 @@ pub fn parse_protocol_with_faults(
     };
     Ok(Parsed {
         value: FaultyProtocol { protocol, faults },
+        warnings,
+    })
+}
+
+/// Parses a file of faults alone (`simulate --faults FILE`): its `[faults]` table, checked
+/// against `protocol` ([`Faults::validate`]); every other key is warned about and ignored.
+///
+/// ```
+/// use platform_model::{parse_faults_file, Fault, Noise, ParseOptions, Protocol,
+///     REFERENCE_ANGLES_DEG};
+/// let p = Protocol::paper(&REFERENCE_ANGLES_DEG, Noise::None, 0);
+/// let f = parse_faults_file("[[faults.scale]]\nleg = 2\nerror = 1e-3\n", &p)?.value;
+/// assert!(matches!(f.faults[0], Fault::Scale { error, .. } if error == 1e-3));
+/// let err = parse_faults_file("[[faults.rehome]]\nleg = 4\nblock = 5\nsize = 0.1\n", &p)
+///     .unwrap_err();
+/// assert_eq!(err.key(), Some("faults.rehome[0].block"));
+/// # Ok::<(), platform_model::ModelError>(())
+/// ```
+pub fn parse_faults_file(text: &str, protocol: &Protocol) -> Result<Parsed<Faults>, ModelError> {
+    let raw: RawFile = toml::from_str(text).map_err(|e| syntax(e, text))?;
+    let warnings = unknown_keys(text, &[("faults", Keys::Table(FAULT_KEYS))])?;
+    let faults = match &raw.faults {
+        Some(f) => parse_faults(f, protocol)?,
+        None => Faults::default(),
+    };
+    Ok(Parsed {
+        value: faults,
         warnings,
     })
 }
@@ -495,7 +532,11 @@ mod tests {
     use crate::files::protocol::{Noise, REFERENCE_ANGLES_DEG, write_protocol};
 
     fn protocol() -> Protocol {
-        Protocol::full_model(&REFERENCE_ANGLES_DEG, Noise::Uniform { amplitude: 0.001 }, 4)
+        Protocol::full_model(
+            &REFERENCE_ANGLES_DEG,
+            Noise::Uniform { amplitude: 0.001 },
+            4,
+        )
     }
 
     fn parse(text: &str) -> Result<Parsed<FaultyProtocol>, ModelError> {
@@ -577,22 +618,49 @@ mod tests {
                 mm_per_pose: 0.002
             }
         );
-        let typo = parse(&(base.clone() + "[[faults.scale]]\nleg = 2\nerror = 1e-3\nsize = 1\n"))
-            .unwrap();
+        let typo =
+            parse(&(base.clone() + "[[faults.scale]]\nleg = 2\nerror = 1e-3\nsize = 1\n")).unwrap();
         assert_eq!(
             typo.warnings[0].to_string(),
             "unknown key `faults.scale[0].size` ignored (known: leg, error)"
         );
         for (text, key) in [
-            ("[[faults.rehome]]\nleg = 4\nsize = 0.1\n", "faults.rehome[0].block"),
-            ("[[faults.rehome]]\nleg = 4\nblock = 0\nsize = 0.1\n", "faults.rehome[0].block"),
-            ("[[faults.rehome]]\nleg = 9\nblock = 1\nsize = 0.1\n", "faults.rehome[0].leg"),
-            ("[[faults.rehome]]\nleg = [1, 2]\nblock = 1\nsize = 0.1\n", "faults.rehome[0].leg"),
-            ("[[faults.backlash]]\nsize = -0.1\n", "faults.backlash[0].size"),
-            ("[[faults.drift]]\nrate = 1e-3\ntotal = 0.1\n", "faults.drift[0].total"),
-            ("[[faults.ujoint]]\noffset = 0.1\nend = \"top\"\n", "faults.ujoint[0].end"),
-            ("[[faults.tilted_sensor]]\nleg = 2\ntilt = 95\n", "faults.tilted_sensor[0].tilt"),
-            ("[[faults.clearance]]\nend = \"base\"\nradius = 0.01\n", "faults.load"),
+            (
+                "[[faults.rehome]]\nleg = 4\nsize = 0.1\n",
+                "faults.rehome[0].block",
+            ),
+            (
+                "[[faults.rehome]]\nleg = 4\nblock = 0\nsize = 0.1\n",
+                "faults.rehome[0].block",
+            ),
+            (
+                "[[faults.rehome]]\nleg = 9\nblock = 1\nsize = 0.1\n",
+                "faults.rehome[0].leg",
+            ),
+            (
+                "[[faults.rehome]]\nleg = [1, 2]\nblock = 1\nsize = 0.1\n",
+                "faults.rehome[0].leg",
+            ),
+            (
+                "[[faults.backlash]]\nsize = -0.1\n",
+                "faults.backlash[0].size",
+            ),
+            (
+                "[[faults.drift]]\nrate = 1e-3\ntotal = 0.1\n",
+                "faults.drift[0].total",
+            ),
+            (
+                "[[faults.ujoint]]\noffset = 0.1\nend = \"top\"\n",
+                "faults.ujoint[0].end",
+            ),
+            (
+                "[[faults.tilted_sensor]]\nleg = 2\ntilt = 95\n",
+                "faults.tilted_sensor[0].tilt",
+            ),
+            (
+                "[[faults.clearance]]\nend = \"base\"\nradius = 0.01\n",
+                "faults.load",
+            ),
             ("[faults.load]\npoint = [0, 0, 0]\n", "faults.load.force"),
         ] {
             let err = parse(&(base.clone() + text)).unwrap_err();
