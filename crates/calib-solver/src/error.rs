@@ -141,7 +141,7 @@ pub enum SolveError {
     )]
     Systematic {
         /// The strongest pattern: its cause, leg(s), size and where it starts.
-        pattern: Pattern,
+        pattern: Box<Pattern>,
         /// The other significant patterns (other causes or legs), strongest first.
         others: Vec<Pattern>,
         /// |statistic| above which a pattern is significant.

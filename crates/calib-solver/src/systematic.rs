@@ -504,7 +504,7 @@ pub fn test(
     for (c, u) in &tested {
         let norm = u.norm();
         let z = u.dot(&r) / (sigma * norm);
-        if !(z.abs() > limit) {
+        if z.is_nan() || z.abs() <= limit {
             continue;
         }
         if let Some((w, dir)) = &worst

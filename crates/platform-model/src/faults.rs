@@ -607,7 +607,7 @@ impl Machine {
             at: at.to_string(),
             condition,
         };
-        if !(condition < STATICS_CONDITION) {
+        if condition.is_nan() || condition >= STATICS_CONDITION {
             return Err(singular());
         }
         let f = m.lu().solve(&rhs).ok_or_else(singular)?;
@@ -658,7 +658,7 @@ impl Machine {
             let u = u[e].expect("an end with a universal joint");
             let w = u.cross(&d);
             let sin = w.norm() / d.norm();
-            if !(sin > UJOINT_SINGULAR) {
+            if sin.is_nan() || sin <= UJOINT_SINGULAR {
                 return Err(ModelError::UJointSingular {
                     leg,
                     end: if e == 0 { "base" } else { "platform" },

@@ -90,7 +90,7 @@ pub(super) fn verdict(
         && (best.rms <= limit || p.rms_after_mm <= limit)
     {
         return Some(SolveError::Systematic {
-            pattern: p.clone(),
+            pattern: Box::new(p.clone()),
             others: others.to_vec(),
             threshold: diagnosis.systematic.threshold,
             alpha: diagnosis.systematic.false_alarm_rate,

@@ -88,7 +88,7 @@ fn refusal(cal: &Calibration) -> (Pattern, String) {
             let SolveError::Systematic { pattern, .. } = &e else {
                 unreachable!()
             };
-            (pattern.clone(), e.to_string())
+            ((**pattern).clone(), e.to_string())
         }
         other => panic!("expected a systematic refusal, got {other:?}"),
     }

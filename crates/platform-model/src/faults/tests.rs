@@ -24,7 +24,10 @@ fn exact() -> Protocol {
 }
 
 /// Every recorded value of a session with its block, pose (`None` at home), and session index.
-fn values(m: &Measurements) -> Vec<(Option<(usize, usize)>, usize, Leg, f64)> {
+/// One recorded value: (block, pose) (`None` at home), session index, leg, value.
+type Value = (Option<(usize, usize)>, usize, Leg, f64);
+
+fn values(m: &Measurements) -> Vec<Value> {
     let mut out: Vec<_> = Leg::ALL
         .iter()
         .map(|l| (None, 0, *l, m.home[l.index()]))
@@ -42,7 +45,7 @@ fn values(m: &Measurements) -> Vec<(Option<(usize, usize)>, usize, Leg, f64)> {
 }
 
 /// `faulty − ideal` for every free value, with where it is.
-fn differences(s: &FaultySimulation) -> Vec<(Option<(usize, usize)>, usize, Leg, f64)> {
+fn differences(s: &FaultySimulation) -> Vec<Value> {
     values(&s.simulation.measurements)
         .into_iter()
         .zip(values(&s.ideal))
