@@ -4,6 +4,7 @@
 mod support;
 
 use std::fs;
+use std::path::Path;
 
 use platform_model::{ParseOptions, parse_protocol_with_faults, simulate, simulate_with_faults};
 use support::{assert_fails, gough_calib, ok, read_measurements, s};
@@ -89,46 +90,30 @@ fn a_faults_file_plants_the_same_faults_and_its_errors_name_it() {
     fs::write(&embedded, format!("{PROTOCOL}\n{table}")).unwrap();
     let faults = dir.path().join("f.toml");
     fs::write(&faults, table).unwrap();
-    let robot = "builtin:nategh-agheli-2009-measured";
+    // `simulate` of the measured robot under `protocol`, with a faults file or not, into `out`
+    let run = |protocol: &Path, faults: Option<&Path>, out: &Path| {
+        let mut args = vec![
+            "simulate",
+            "--robot",
+            "builtin:nategh-agheli-2009-measured",
+            "--protocol",
+            s(protocol),
+            "-o",
+            s(out),
+        ];
+        if let Some(f) = faults {
+            args.extend(["--faults", s(f)]);
+        }
+        gough_calib(&args)
+    };
     let (a, b) = (dir.path().join("a.toml"), dir.path().join("b.toml"));
-    ok(&gough_calib(&[
-        "simulate",
-        "--robot",
-        robot,
-        "--protocol",
-        s(&embedded),
-        "-o",
-        s(&a),
-    ]));
-    ok(&gough_calib(&[
-        "simulate",
-        "--robot",
-        robot,
-        "--protocol",
-        s(&protocol),
-        "--faults",
-        s(&faults),
-        "-o",
-        s(&b),
-    ]));
+    ok(&run(&embedded, None, &a));
+    ok(&run(&protocol, Some(&faults), &b));
     assert_eq!(read_measurements(&a), read_measurements(&b));
     // a block the protocol does not have: exit 2, naming the faults file and the key
     fs::write(&faults, table.replace("block = 3", "block = 7")).unwrap();
     let out = dir.path().join("c.toml");
-    let err = assert_fails(
-        &gough_calib(&[
-            "simulate",
-            "--robot",
-            robot,
-            "--protocol",
-            s(&protocol),
-            "--faults",
-            s(&faults),
-            "-o",
-            s(&out),
-        ]),
-        2,
-    );
+    let err = assert_fails(&run(&protocol, Some(&faults), &out), 2);
     assert!(
         err.contains("f.toml") && err.contains("faults.rehome[0].block"),
         "{err}"
