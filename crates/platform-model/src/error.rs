@@ -548,7 +548,7 @@ pub enum KeyProblem {
         index: i64,
         /// How many entries there are.
         count: usize,
-        /// Of what (e.g. "[[pair]] block", "pose of pair block 2").
+        /// Of what (e.g. "`[[pair]]` block", "pose of `[[pair]]` block 2").
         what: String,
     },
     /// The value is invalid for a reason the model states.
