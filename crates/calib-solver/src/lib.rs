@@ -102,6 +102,7 @@ pub mod report;
 pub mod stage1;
 pub mod stage2;
 pub mod stage3;
+pub mod systematic;
 
 pub use calibrate::{
     Alternative, BranchReport, Calibration, CalibrationOptions, Candidate, CandidateId, Origin,

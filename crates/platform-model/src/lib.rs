@@ -69,6 +69,7 @@
 mod builtin;
 mod compare;
 mod error;
+mod faults;
 pub mod files;
 #[cfg(feature = "proptest-support")]
 pub mod fixtures;
@@ -86,6 +87,13 @@ pub mod strategies;
 pub use builtin::{BUILTINS, Builtin, BuiltinEntry, BuiltinList, SymmetricHexapod, builtin};
 pub use compare::{ShapeDifference, ShapeDifferenceReport, Side};
 pub use error::{KeyProblem, ModelError, PoseSpec};
+pub use faults::{
+    Directions, Effect, Fault, Faults, FaultySimulation, JointEnd, Load, MAX_SCALE, MAX_TILT_DEG,
+    Machine, SessionPoint, directions, simulate_with_faults,
+};
+pub use files::faults::{
+    FaultyProtocol, parse_faults_file, parse_protocol_with_faults, write_faults,
+};
 pub use files::measurements::{
     Measurements, PairMeasurements, Quantity, parse_measurements, write_measurements,
 };

@@ -430,6 +430,11 @@ pub fn calibrate_unchecked(
             let Some(worst) = cal.diagnosis.outliers().first().map(|s| (*s).clone()) else {
                 break;
             };
+            // only isolated readings are rejected: never a systematic pattern or a cluster
+            if let Some(e) = systematic_refusal(&cal, &rejected, &worst) {
+                cal.refusal = Some(e);
+                break;
+            }
             rejected.push(worst);
             let rows: Vec<usize> = rejected.iter().map(|s| s.row).collect();
             cal = fit(&nominal_h, m, model.excluding(&rows), opts)?;
@@ -437,6 +442,30 @@ pub fn calibrate_unchecked(
         cal.rejected = rejected;
     }
     Ok(cal)
+}
+
+/// Why the reading `worst` must not be rejected after `rejected`: the fit carries a systematic
+/// pattern (the refusal already says so, or the residual test took precedence), or `worst` and
+/// the readings rejected before it cluster ([`crate::systematic::cluster`]).
+fn systematic_refusal(
+    cal: &Calibration,
+    rejected: &[Suspect],
+    worst: &Suspect,
+) -> Option<SolveError> {
+    if !cal.diagnosis.systematic.patterns.is_empty()
+        || matches!(cal.refusal, Some(SolveError::ClusteredOutliers { .. }))
+    {
+        return cal.refusal.clone();
+    }
+    let mut all = rejected.to_vec();
+    all.push(worst.clone());
+    let cluster = crate::systematic::cluster(&all)?;
+    Some(SolveError::ClusteredOutliers {
+        outliers: all,
+        cluster,
+        threshold: cal.diagnosis.outlier_test.threshold,
+        alpha: cal.diagnosis.outlier_test.false_alarm_rate,
+    })
 }
 
 /// Phases 1–5 on `model` (which may leave rejected readings out).
@@ -492,6 +521,7 @@ fn fit(
         &candidates,
         &covariances,
         &model,
+        m,
         explored.search,
         opts,
         &mut warnings,
