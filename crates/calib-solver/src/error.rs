@@ -1,7 +1,7 @@
 //! Typed errors and warnings of the calibration and of the experiment design.
 
 use bezoutian::BezoutianError;
-use platform_model::{ClampedPair, Leg, ModelError, Num};
+use platform_model::{ClampedPair, Leg, LegSet, ModelError, Num};
 
 use crate::diagnosis::Suspect;
 use crate::systematic::{Cluster, Pattern};
@@ -423,6 +423,16 @@ pub enum Degeneracy {
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum Warning {
+    /// A scale error on these legs would be absorbed into the calibrated geometry without a
+    /// trace in the residuals (pairs (1,k) recording lengths: a leg's scale is one with its
+    /// geometry), so the systematic-fault tests cannot catch it.
+    #[error(
+        "these data cannot test the scale (counts per mm) of leg(s) {legs}: a scale error there would be absorbed into the calibrated geometry without a trace in the residuals (check the encoders' scale independently, or record sensor readings with pairs that move every leg, which test it)"
+    )]
+    UntestableScale {
+        /// The legs.
+        legs: LegSet,
+    },
     /// Stage 1 failed for a pair: the algebraic start is skipped, stage 3 runs from the nominal.
     #[error("stage 1 failed, falling back to stage 3 from the nominal: {0}")]
     Stage1Failed(Box<SolveError>),

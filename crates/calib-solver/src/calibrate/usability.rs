@@ -7,6 +7,7 @@ use crate::error::{Search, SolveError, Warning};
 use crate::frames::aligned_point_distances;
 use crate::model::LengthModel;
 use crate::stage3::Covariance;
+use crate::systematic::Cause;
 
 use super::{Alternative, CalibrationOptions, Candidate, CandidateId};
 
@@ -60,6 +61,15 @@ pub(super) fn assess(
     );
     // the systematic-fault tests on the best fit (before any rejection: `fit` calls this first)
     diagnosis.systematic = crate::systematic::test(model, m, &best.params, sigma, &diagnosis);
+    // a scale error the model absorbs gives a wrong robot no test can see: say so (a pattern the
+    // offsets absorb, a step from the first reading, is only an offset and harmless)
+    let legs: LegSet = (diagnosis.systematic.untestable.iter())
+        .filter(|(cause, _)| *cause == Cause::Scale)
+        .flat_map(|(_, legs)| legs.iter())
+        .collect();
+    if !legs.is_empty() {
+        warnings.push(Warning::UntestableScale { legs });
+    }
     if best_cov.condition > ILL_CONDITIONED {
         warnings.push(Warning::IllConditioned {
             condition: best_cov.condition,

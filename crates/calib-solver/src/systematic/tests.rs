@@ -232,9 +232,23 @@ fn a_scale_error_is_untestable_with_lengths_of_pairs_1_k() {
             s.untestable
         );
     }
+    // and the calibration says so, naming the legs, instead of passing over it in silence
+    let warned = cal.warnings.iter().find_map(|w| match w {
+        crate::Warning::UntestableScale { legs } => Some(*legs),
+        _ => None,
+    });
+    let legs = warned.expect("a warning that the scale is not tested");
+    assert!((2..=6).all(|n| legs.contains(leg(n))), "{legs}");
     // with readings and pairs moving leg 1 it is tested
     let m = session(&protocol(true, 4), vec![]);
     let cal = calibrated(&m, false);
+    assert!(
+        !cal.warnings
+            .iter()
+            .any(|w| matches!(w, crate::Warning::UntestableScale { .. })),
+        "{:?}",
+        cal.warnings
+    );
     assert!(
         !cal.diagnosis
             .systematic
