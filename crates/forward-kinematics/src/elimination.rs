@@ -537,14 +537,7 @@ mod tests {
             }
         });
         // quaternion (1, a, b, c) and translation t
-        let x = [0.3, -0.7, 0.45, 0.2, -0.1, 0.9];
-        let q = nalgebra::Quaternion::new(1.0, x[0], x[1], x[2]);
-        let r = UnitQuaternion::from_quaternion(q)
-            .to_rotation_matrix()
-            .into_inner();
-        let t = Vector3::new(x[3], x[4], x[5]);
-        let l2 = std::array::from_fn(|i| (r * b[i] + t - a[i]).norm_squared());
-        (a, b, l2, x)
+        with_lengths(a, b, [0.3, -0.7, 0.45, 0.2, -0.1, 0.9])
     }
 
     const KINDS: [Template; 3] = Template::ALL;
