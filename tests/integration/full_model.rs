@@ -74,7 +74,8 @@ proptest! {
     }
 
     /// Stage 1 with unknown offsets on random data: the four-line quadratic gives the true plane
-    /// and the true offsets to 1e-10 (relative), and each pair has exactly 4 roots.
+    /// and the true offsets to 1e-10 (relative; looser as 1/gap when the other real root of the
+    /// pencil is closer than 0.2), and each pair has exactly 4 roots.
     #[test]
     fn four_lines_give_the_true_plane(
         u in prop::array::uniform4(-1.0..1.0f64),
@@ -98,12 +99,22 @@ proptest! {
             let q = b.qr().q();
             q * q.transpose()
         };
-        let found = planes.iter().any(|p| match (&p.basis, &p.offsets) {
-            (Some(b), Some(r)) => {
-                (proj(b) - proj(&true_basis)).amax() < 1e-10
-                    && (0..4).all(|j| (r[j] - rho[j]).abs() < 1e-10 * rho[j])
+        // the plane is an eigenvector of the pencil: its error grows as 1/gap to the nearest
+        // other real pencil root (Davis–Kahan), so 1e-10 holds for roots at least 0.2 apart and
+        // is scaled by 0.2/gap below that (a shrunk draw had roots 0.046 apart, error 2e-10)
+        let found = planes.iter().any(|p| {
+            let gap = (planes.iter())
+                .filter(|q| !std::ptr::eq(*q, p))
+                .map(|q| (q.pencil - p.pencil).norm())
+                .fold(f64::INFINITY, f64::min);
+            let tol = 1e-10 * (0.2 / gap).max(1.0);
+            match (&p.basis, &p.offsets) {
+                (Some(b), Some(r)) => {
+                    (proj(b) - proj(&true_basis)).amax() < tol
+                        && (0..4).all(|j| (r[j] - rho[j]).abs() < tol * rho[j])
+                }
+                _ => false,
             }
-            _ => false,
         });
         prop_assert!(found, "{:?}", planes);
     }
